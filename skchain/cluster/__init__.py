@@ -1,0 +1,5 @@
+"""Segmentation of trajectories into motions."""
+
+from ._local_subspace import LocalSubspaceClustering
+
+__all__ = ["LocalSubspaceClustering"]

@@ -1,0 +1,328 @@
+"""Motion segmentation by Local Subspace Affinity (LSA)."""
+
+from contextlib import nullcontext
+from numbers import Integral, Real
+
+import numpy as np
+from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
+from sklearn.neighbors import NearestNeighbors
+from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.validation import check_is_fitted, validate_data
+from threadpoolctl import threadpool_limits
+
+from ..subspace import distances_to_subspaces, subspace_affinity
+from ..subspace._rank import rank_from_singular_values
+from ._refinement import REFINE_MODES, fit_segment_subspaces, refine_labels
+from ._spectral import ASSIGN_LABELS, assign_labels, spectral_embedding
+
+
+# Below this many rows the linear algebra of a fit is many small products
+# and decompositions, for which starting BLAS and OpenMP threads costs more
+# than it saves (measured 3-4x slower with 2 threads on a busy 2-core box).
+_SERIAL_BELOW = 2_000
+
+
+def _serial_if_small(n_samples):
+    if n_samples < _SERIAL_BELOW:
+        return threadpool_limits(limits=1)
+    return nullcontext()
+
+
+class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
+    """Segment rows lying near a union of subspaces by Local Subspace Affinity.
+
+    The method of Yan & Pollefeys [1]_, for feature trajectories (one row
+    per trajectory, columns ``x_1, y_1, x_2, y_2, ...``) or any data whose
+    rows lie near a union of linear subspaces:
+
+    1. project the rows onto their leading ``rank`` singular directions and
+       normalise them onto the unit sphere of that space;
+    2. fit a ``local_dim``-dimensional subspace to every row and its
+       ``n_neighbors`` nearest neighbours (by angle, sign-blind);
+    3. take the affinity of two rows as ``exp(-gamma * sum(sin(theta)**2))``,
+       ``theta`` the principal angles between their local subspaces;
+    4. cluster the spectral embedding of that affinity;
+    5. optionally refine: fit one subspace of dimension ``segment_dim`` per
+       segment (robustly) and move the rows that fit another segment's
+       subspace but not their own.
+
+    Read more in the :ref:`User Guide <segmentation>`.
+
+    Parameters
+    ----------
+    n_clusters : int, default=2
+        Number of segments (motions).
+    n_neighbors : int, default=8
+        Neighbours, besides the row itself, used to fit its local subspace;
+        must exceed ``local_dim`` for the fit to mean anything. Lowered to
+        ``n_samples - 1`` on small inputs.
+    local_dim : int, default=4
+        Dimension of the local subspaces: 4 for rigid motions under an
+        affine camera. Lowered to ``rank - 1`` when the projection has too
+        few dimensions for local subspaces to differ.
+    rank : int or {"sum", "lsa", "noise"}, default="sum"
+        Dimension of the projection in step 1:
+
+        - ``"sum"``: ``local_dim * n_clusters``, the dimension of the sum of
+          independent motion subspaces (the published "4n");
+        - ``"lsa"``: the model selection of [1]_ with penalty ``rank_kappa``
+          (see :func:`skchain.subspace.estimate_rank`);
+        - ``"noise"``: the Gavish-Donoho threshold for unknown noise;
+        - an int: that dimension.
+
+        Always capped at ``min(n_samples, n_features)``.
+    rank_kappa : float, default=1e-6
+        Penalty per dimension for ``rank="lsa"``.
+    gamma : float, default=4.0
+        Sharpness of the affinity. The published LSA uses 1; a larger value
+        separates segments more, since the exponent ``sum(sin**2)`` lies in
+        ``[0, local_dim]`` and ``gamma=1`` leaves at most a ratio of
+        ``e**4`` between the strongest and the weakest affinity.
+    assign_labels : {"kmeans", "cluster_qr"}, default="kmeans"
+        How labels are read from the spectral embedding: k-means with
+        ``n_init`` restarts, or the deterministic column-pivoted QR.
+    n_init : int, default=10
+        Restarts of k-means.
+    refine : {"conservative", "nearest"} or None, default="conservative"
+        Final reassignment of rows to the segments' subspaces (step 5):
+        ``"conservative"`` moves only rows that are outliers of their own
+        segment and inliers of another; ``"nearest"`` moves every row to its
+        nearest subspace (k-subspaces); ``None`` keeps the spectral labels.
+    segment_dim : int, default=4
+        Dimension of the subspace fitted to each segment, used by the
+        refinement, :meth:`predict` and :meth:`subspace_distances`.
+    refine_threshold : float, default=5.0
+        Robust standard deviations of a segment's residuals beyond which a
+        row is its outlier, for ``refine="conservative"``.
+    random_state : int, RandomState instance or None, default=None
+        Seeds k-means. Pass an int for reproducible results.
+    n_jobs : int, default=None
+        Parallel jobs for the nearest-neighbour search.
+
+    Attributes
+    ----------
+    labels_ : ndarray of shape (n_samples,)
+        Segment of each training row.
+    affinity_matrix_ : ndarray of shape (n_samples, n_samples)
+        The Local Subspace Affinity between training rows.
+    rank_ : int
+        Dimension of the projection actually used.
+    local_dim_ : int
+        Dimension of the local subspaces actually used.
+    subspaces_ : list of ndarray of shape (n_features, segment_dim)
+        Orthonormal basis of each segment's subspace, fitted robustly to its
+        rows (fewer columns for a segment with fewer rows).
+    n_features_in_ : int
+        Number of features seen during :meth:`fit`.
+    feature_names_in_ : ndarray of shape (n_features_in_,)
+        Names of features seen during :meth:`fit`, when ``X`` has string
+        column names.
+
+    See Also
+    --------
+    sklearn.cluster.SpectralClustering : Spectral clustering on a generic
+        affinity.
+
+    Notes
+    -----
+    The published LSA [1]_ is ``LocalSubspaceClustering(n_clusters=n,
+    rank="sum", local_dim=4, n_neighbors=6, gamma=1.0, refine=None)``.
+    The defaults differ in ``gamma`` (4), ``n_neighbors`` (8) and the
+    conservative refinement; on Hopkins 155 these lower the mean
+    misclassification (``benchmarks/hopkins155.py`` prints the figures).
+
+    The affinity of all pairs is one matrix product: for orthonormal bases
+    the sum of squared cosines of the principal angles is
+    ``||Qi.T @ Qj||_F**2``, the Frobenius inner product of the two
+    projectors (see :func:`skchain.subspace.subspace_affinity`). Its cost is
+    ``O(n_samples**2 * rank**2)`` time and ``O(n_samples**2)`` memory.
+
+    References
+    ----------
+    .. [1] J. Yan and M. Pollefeys, "A General Framework for Motion
+       Segmentation: Independent, Articulated, Rigid, Non-rigid, Degenerate
+       and Non-degenerate", ECCV 2006.
+
+    Examples
+    --------
+    >>> from skchain import LocalSubspaceClustering
+    >>> from skchain.datasets import make_rigid_motions
+    >>> X, labels = make_rigid_motions(n_motions=3, random_state=0)
+    >>> X.shape
+    (150, 60)
+    >>> model = LocalSubspaceClustering(n_clusters=3, random_state=0).fit(X)
+    >>> from skchain.metrics import segmentation_error
+    >>> float(segmentation_error(labels, model.labels_))
+    0.0
+    >>> bool((model.predict(X) == model.labels_).all())
+    True
+    """
+
+    _parameter_constraints: dict = {
+        "n_clusters": [Interval(Integral, 1, None, closed="left")],
+        "n_neighbors": [Interval(Integral, 1, None, closed="left")],
+        "local_dim": [Interval(Integral, 1, None, closed="left")],
+        "rank": [
+            Interval(Integral, 1, None, closed="left"),
+            StrOptions({"sum", "lsa", "noise"}),
+        ],
+        "rank_kappa": [Interval(Real, 0, None, closed="left")],
+        "gamma": [Interval(Real, 0, None, closed="neither")],
+        "assign_labels": [StrOptions(set(ASSIGN_LABELS))],
+        "n_init": [Interval(Integral, 1, None, closed="left")],
+        "refine": [StrOptions(set(REFINE_MODES)), None],
+        "segment_dim": [Interval(Integral, 1, None, closed="left")],
+        "refine_threshold": [Interval(Real, 0, None, closed="neither")],
+        "random_state": ["random_state"],
+        "n_jobs": [Integral, None],
+    }
+
+    def __init__(
+        self,
+        n_clusters=2,
+        *,
+        n_neighbors=8,
+        local_dim=4,
+        rank="sum",
+        rank_kappa=1e-6,
+        gamma=4.0,
+        assign_labels="kmeans",
+        n_init=10,
+        refine="conservative",
+        segment_dim=4,
+        refine_threshold=5.0,
+        random_state=None,
+        n_jobs=None,
+    ):
+        self.n_clusters = n_clusters
+        self.n_neighbors = n_neighbors
+        self.local_dim = local_dim
+        self.rank = rank
+        self.rank_kappa = rank_kappa
+        self.gamma = gamma
+        self.assign_labels = assign_labels
+        self.n_init = n_init
+        self.refine = refine
+        self.segment_dim = segment_dim
+        self.refine_threshold = refine_threshold
+        self.random_state = random_state
+        self.n_jobs = n_jobs
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y=None):
+        """Segment the rows of ``X``.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            One trajectory (or vector) per row.
+        y : Ignored
+            Not used, present for API consistency.
+
+        Returns
+        -------
+        self : object
+            The fitted estimator.
+        """
+        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+        X = X.astype(np.float64, copy=False)
+        n_samples = X.shape[0]
+        if self.n_clusters > n_samples:
+            raise ValueError(
+                f"n_clusters={self.n_clusters} exceeds the number of samples "
+                f"({n_samples}); lower n_clusters or pass more trajectories."
+            )
+        with _serial_if_small(n_samples):
+            sphere = self._sphere_embedding(X)
+            local_bases = self._local_subspaces(sphere)
+            self.affinity_matrix_ = subspace_affinity(local_bases) ** self.gamma
+            embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters)
+            labels = assign_labels(
+                embedding,
+                self.n_clusters,
+                method=self.assign_labels,
+                n_init=self.n_init,
+                random_state=self.random_state,
+            )
+            if self.refine is not None:
+                labels, _ = refine_labels(
+                    X,
+                    labels,
+                    self.n_clusters,
+                    self.segment_dim,
+                    mode=self.refine,
+                    threshold=self.refine_threshold,
+                )
+            self.labels_ = labels
+            self.subspaces_, _ = fit_segment_subspaces(
+                X, labels, self.n_clusters, self.segment_dim
+            )
+        return self
+
+    def _sphere_embedding(self, X):
+        """Rows of the rank-K left singular vectors, on the unit sphere."""
+        U, s, _ = np.linalg.svd(X, full_matrices=False)
+        if isinstance(self.rank, str) and self.rank != "sum":
+            rank = rank_from_singular_values(
+                s, X.shape, method=self.rank, kappa=self.rank_kappa
+            )
+        elif self.rank == "sum":
+            rank = self.local_dim * self.n_clusters
+        else:
+            rank = self.rank
+        # Directions with zero singular value carry no data.
+        numerical_rank = max(1, int(np.count_nonzero(s > s[0] * 1e-12)))
+        self.rank_ = int(min(rank, numerical_rank))
+        coords = U[:, : self.rank_]
+        norms = np.linalg.norm(coords, axis=1, keepdims=True)
+        return np.divide(coords, norms, out=np.zeros_like(coords), where=norms > 0)
+
+    def _local_subspaces(self, sphere):
+        """Orthonormal basis of each row's local subspace, (n, rank, d)."""
+        n_samples, rank = sphere.shape
+        n_neighbors = min(self.n_neighbors, n_samples - 1)
+        # Local subspaces as large as the whole space would all coincide.
+        self.local_dim_ = int(min(self.local_dim, max(rank - 1, 1), n_neighbors + 1))
+        # A trajectory and its negative lie in the same subspace, so
+        # neighbours are found among the rows and their antipodes; on the
+        # unit sphere the chord length orders neighbours as the angle does.
+        signed = np.vstack([sphere, -sphere])
+        search = NearestNeighbors(
+            n_neighbors=n_neighbors + 1, n_jobs=self.n_jobs
+        ).fit(signed)
+        _, neighbours = search.kneighbors(sphere)
+        neighbourhoods = signed[neighbours]  # (n, n_neighbors + 1, rank)
+        _, _, vt = np.linalg.svd(neighbourhoods, full_matrices=False)
+        return np.swapaxes(vt[:, : self.local_dim_], 1, 2)
+
+    def subspace_distances(self, X):
+        """Distance of each row of ``X`` to each segment's subspace.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            Trajectories of the scene the model was fitted on.
+
+        Returns
+        -------
+        distances : ndarray of shape (n_samples, n_clusters)
+            Euclidean distances, in the units of ``X``.
+        """
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        return distances_to_subspaces(X.astype(np.float64, copy=False), self.subspaces_)
+
+    def predict(self, X):
+        """Assign each row of ``X`` to the segment with the nearest subspace.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            New trajectories of the scene the model was fitted on (same
+            frames).
+
+        Returns
+        -------
+        labels : ndarray of shape (n_samples,)
+        """
+        return self.subspace_distances(X).argmin(axis=1)

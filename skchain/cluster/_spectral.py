@@ -1,0 +1,71 @@
+"""Spectral embedding of an affinity matrix and labels from the embedding."""
+
+import numpy as np
+from scipy.linalg import eigh, qr, svd
+from sklearn.cluster import KMeans
+
+ASSIGN_LABELS = ("kmeans", "cluster_qr")
+
+
+def spectral_embedding(affinity, n_components):
+    """Rows of the leading eigenvectors of the normalised affinity.
+
+    The embedding of Ng, Jordan & Weiss: the ``n_components`` eigenvectors
+    of ``D^-1/2 A D^-1/2`` with the largest eigenvalues, each row scaled to
+    unit length, so that points of one well-separated cluster map to one
+    point of the sphere.
+
+    Parameters
+    ----------
+    affinity : ndarray of shape (n_samples, n_samples)
+        Symmetric, non-negative, with a positive degree for every row.
+    n_components : int
+        Number of eigenvectors kept, usually the number of clusters.
+
+    Returns
+    -------
+    embedding : ndarray of shape (n_samples, n_components)
+    """
+    degree = affinity.sum(axis=1)
+    inv_sqrt = 1.0 / np.sqrt(degree)
+    normalized = affinity * inv_sqrt[:, None] * inv_sqrt[None, :]
+    n = normalized.shape[0]
+    _, vectors = eigh(normalized, subset_by_index=[n - n_components, n - 1])
+    vectors = vectors[:, ::-1]
+    norms = np.linalg.norm(vectors, axis=1, keepdims=True)
+    return np.divide(vectors, norms, out=np.zeros_like(vectors), where=norms > 0)
+
+
+def assign_labels(embedding, n_clusters, *, method="kmeans", n_init=10, random_state=None):
+    """Cluster labels from a spectral embedding.
+
+    Parameters
+    ----------
+    embedding : ndarray of shape (n_samples, n_components)
+    n_clusters : int
+    method : {"kmeans", "cluster_qr"}, default="kmeans"
+        ``"kmeans"`` runs k-means with ``n_init`` restarts; ``"cluster_qr"``
+        picks one representative row per cluster by a column-pivoted QR
+        (Damle, Minden & Ying 2019): deterministic and restart-free.
+    n_init : int, default=10
+    random_state : int, RandomState instance or None
+
+    Returns
+    -------
+    labels : ndarray of shape (n_samples,)
+    """
+    if method == "cluster_qr":
+        return _cluster_qr(embedding, n_clusters)
+    return KMeans(n_clusters, n_init=n_init, random_state=random_state).fit_predict(
+        embedding
+    )
+
+
+def _cluster_qr(embedding, n_clusters):
+    # The pivots of a QR of the embedding's transpose are the rows that are
+    # most linearly independent: one per cluster. Rotating the embedding so
+    # these rows align with the axes makes each label an argmax.
+    _, _, pivots = qr(embedding.T, pivoting=True, mode="economic")
+    u, _, vt = svd(embedding[pivots[:n_clusters]].T)
+    rotated = np.abs(embedding @ (u @ vt))
+    return rotated.argmax(axis=1)

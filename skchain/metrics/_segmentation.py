@@ -1,0 +1,79 @@
+"""Segmentation scores that do not depend on how segments are numbered."""
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from sklearn.utils.validation import column_or_1d
+
+
+def match_labels(labels_true, labels_pred):
+    """Best one-to-one matching of predicted segments to true ones.
+
+    The matching maximises the number of rows whose matched labels agree
+    (the Hungarian algorithm on the contingency table).
+
+    Parameters
+    ----------
+    labels_true : array-like of shape (n_samples,)
+    labels_pred : array-like of shape (n_samples,)
+
+    Returns
+    -------
+    mapping : dict
+        Predicted label -> matched true label, for every predicted label
+        that is matched (when there are more predicted segments than true
+        ones, the extra ones are left out).
+
+    Examples
+    --------
+    >>> from skchain.metrics import match_labels
+    >>> match_labels([0, 0, 1, 1], [1, 1, 0, 0])
+    {0: 1, 1: 0}
+    """
+    true_ids, pred_ids, table, rows, cols = _best_matching(labels_true, labels_pred)
+    return {pred_ids[r].item(): true_ids[c].item() for r, c in zip(rows, cols)}
+
+
+def segmentation_error(labels_true, labels_pred):
+    """Fraction of rows misclassified under the best matching of segments.
+
+    ``1 - max_pi sum_i [labels_true[i] == pi(labels_pred[i])] / n``, the
+    maximum over one-to-one matchings ``pi`` (see :func:`match_labels`): the
+    misclassification rate reported on the Hopkins 155 benchmark.
+
+    Parameters
+    ----------
+    labels_true : array-like of shape (n_samples,)
+    labels_pred : array-like of shape (n_samples,)
+
+    Returns
+    -------
+    error : float
+        In ``[0, 1]``.
+
+    Examples
+    --------
+    >>> from skchain.metrics import segmentation_error
+    >>> segmentation_error([0, 0, 1, 1], [1, 1, 0, 1])
+    0.25
+    """
+    _, _, table, rows, cols = _best_matching(labels_true, labels_pred)
+    return float(1.0 - table[rows, cols].sum() / table.sum())
+
+
+def _best_matching(labels_true, labels_pred):
+    """Contingency table (predicted x true) and its maximum matching."""
+    true = column_or_1d(labels_true, warn=True)
+    pred = column_or_1d(labels_pred, warn=True)
+    if true.shape != pred.shape:
+        raise ValueError(
+            f"labels_true and labels_pred must have the same length, got "
+            f"{true.shape[0]} and {pred.shape[0]}."
+        )
+    if true.size == 0:
+        raise ValueError("labels_true and labels_pred are empty.")
+    true_ids, true_idx = np.unique(true, return_inverse=True)
+    pred_ids, pred_idx = np.unique(pred, return_inverse=True)
+    table = np.zeros((pred_ids.size, true_ids.size))
+    np.add.at(table, (pred_idx, true_idx), 1)
+    rows, cols = linear_sum_assignment(table, maximize=True)
+    return true_ids, pred_ids, table, rows, cols

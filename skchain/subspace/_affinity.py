@@ -1,0 +1,87 @@
+"""The Local Subspace Affinity between many subspaces at once."""
+
+import numpy as np
+
+
+def projector_features(bases):
+    """Flatten each orthonormal basis into the upper triangle of its projector.
+
+    For orthonormal ``Qi``, ``Qj`` the sum of squared cosines of their
+    principal angles is ``||Qi.T @ Qj||_F**2 = <Qi Qi^T, Qj Qj^T>_F``, a dot
+    product of the flattened projectors. Projectors are symmetric, so their
+    upper triangles (off-diagonal entries weighted by sqrt(2)) carry the same
+    dot product in ``K (K + 1) / 2`` numbers instead of ``K**2``.
+
+    Parameters
+    ----------
+    bases : ndarray of shape (n_subspaces, K, d)
+        Orthonormal bases, zero-padded to a common ``d``: zero columns do not
+        change ``Qi.T @ Qj``, so subspaces of different dimensions share one
+        array.
+
+    Returns
+    -------
+    features : ndarray of shape (n_subspaces, K * (K + 1) // 2)
+    """
+    bases = np.asarray(bases, dtype=float)
+    K = bases.shape[1]
+    projectors = bases @ np.swapaxes(bases, 1, 2)
+    rows, cols = np.triu_indices(K)
+    weights = np.where(rows == cols, 1.0, np.sqrt(2.0))
+    return projectors[:, rows, cols] * weights
+
+
+def subspace_affinity(bases, dims=None, *, other=None, other_dims=None):
+    """Local Subspace Affinity ``exp(-sum(sin(theta)**2))`` between subspaces.
+
+    ``theta`` are the principal angles between two subspaces. For all pairs
+    at once, ``sum(sin**2) = min(di, dj) - ||Qi.T @ Qj||_F**2``, and the
+    squared Frobenius norms of all pairs are a single matrix product of the
+    flattened projectors (see :func:`projector_features`): no loop over pairs.
+
+    Parameters
+    ----------
+    bases : ndarray of shape (n_subspaces, K, d)
+        Orthonormal bases, zero-padded to a common ``d``.
+    dims : array-like of shape (n_subspaces,), default=None
+        The true dimension of each subspace; defaults to ``d`` for all.
+    other, other_dims : optional
+        A second set of bases (and dimensions); the affinity is then between
+        ``bases`` and ``other``. Defaults to ``bases`` itself.
+
+    Returns
+    -------
+    affinity : ndarray of shape (n_subspaces, n_other)
+        Values in ``(0, 1]``; 1 for identical subspaces (or one contained in
+        the other).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import subspace_affinity
+    >>> e = np.eye(3)
+    >>> bases = np.stack([e[:, :2], e[:, 1:], e[:, :2]])
+    >>> np.round(subspace_affinity(bases), 4)
+    array([[1.    , 0.3679, 1.    ],
+           [0.3679, 1.    , 0.3679],
+           [1.    , 0.3679, 1.    ]])
+    """
+    bases = np.asarray(bases, dtype=float)
+    if bases.ndim != 3:
+        raise ValueError(
+            f"bases must have shape (n_subspaces, K, d), got {bases.shape}."
+        )
+    dims = np.full(bases.shape[0], bases.shape[2]) if dims is None else np.asarray(dims)
+    if other is None:
+        other, other_dims = bases, dims
+    else:
+        other = np.asarray(other, dtype=float)
+        if other_dims is None:
+            other_dims = np.full(other.shape[0], other.shape[2])
+    features = projector_features(bases)
+    other_features = features if other is bases else projector_features(other)
+    sum_cos2 = features @ other_features.T
+    sum_sin2 = np.minimum(dims[:, None], np.asarray(other_dims)[None, :]) - sum_cos2
+    # Rounding can push identical subspaces a hair below zero.
+    np.maximum(sum_sin2, 0.0, out=sum_sin2)
+    return np.exp(-sum_sin2)

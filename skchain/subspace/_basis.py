@@ -1,0 +1,126 @@
+"""Orthonormal bases: of given columns, and fitted to a set of vectors."""
+
+import numpy as np
+
+from ._rank import estimate_rank
+
+# Relative size of the smallest R diagonal below which columns are taken as
+# linearly dependent: a few hundred ulps of the largest one.
+_RANK_RTOL = 1e3 * np.finfo(float).eps
+
+
+def orthonormalize(M, *, name="M"):
+    """Orthonormal basis of the column span of ``M`` (or of each matrix in a stack).
+
+    Parameters
+    ----------
+    M : array-like of shape (..., n, p)
+        Columns spanning the subspace, ``p <= n``, linearly independent.
+    name : str, default="M"
+        How to call the argument in error messages.
+
+    Returns
+    -------
+    Q : ndarray of shape (..., n, p)
+        Orthonormal columns with the same span.
+
+    Raises
+    ------
+    ValueError
+        If ``p > n`` or the columns are linearly dependent.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import orthonormalize
+    >>> Q = orthonormalize(np.array([[1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]))
+    >>> np.allclose(Q.T @ Q, np.eye(2))
+    True
+    """
+    M = np.asarray(M, dtype=float)
+    n, p = M.shape[-2:]
+    if p > n:
+        raise ValueError(
+            f"{name} has more columns ({p}) than rows ({n}); its columns "
+            f"cannot be linearly independent. Use subspace_basis to fit a "
+            f"basis of the right dimension."
+        )
+    Q, R = np.linalg.qr(M)
+    diag = np.abs(np.diagonal(R, axis1=-2, axis2=-1))
+    scale = diag.max(axis=-1, keepdims=True)
+    if np.any(diag <= _RANK_RTOL * scale) or np.any(scale == 0):
+        raise ValueError(
+            f"{name} has linearly dependent columns, so they do not span a "
+            f"{p}-dimensional subspace. Fit a basis of lower dimension with "
+            f"skchain.subspace.subspace_basis."
+        )
+    return Q
+
+
+def subspace_basis(X, dim="auto", *, rank_method="lsa", return_singular_values=False):
+    """Fit an orthonormal basis to the span of the rows of ``X``.
+
+    The basis is the leading right singular vectors of ``X``: the
+    ``dim``-dimensional linear subspace that minimises the sum of squared
+    distances of the rows to it (Eckart-Young).
+
+    Parameters
+    ----------
+    X : array-like of shape (n_samples, n_features)
+        One vector per row, for instance one trajectory per row.
+    dim : int or "auto", default="auto"
+        Dimension of the fitted subspace; ``"auto"`` estimates it from the
+        singular values with :func:`estimate_rank`.
+    rank_method : {"lsa", "noise"}, default="lsa"
+        Criterion used when ``dim="auto"``.
+    return_singular_values : bool, default=False
+        Also return all singular values of ``X``.
+
+    Returns
+    -------
+    basis : ndarray of shape (n_features, dim)
+        Orthonormal columns.
+    singular_values : ndarray of shape (min(n_samples, n_features),)
+        Only if ``return_singular_values``.
+
+    Raises
+    ------
+    ValueError
+        If ``dim`` exceeds ``min(n_samples, n_features)`` or ``X`` is not a
+        finite 2-D array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import subspace_basis
+    >>> rng = np.random.default_rng(0)
+    >>> X = rng.normal(size=(50, 2)) @ rng.normal(size=(2, 6))  # rank 2
+    >>> subspace_basis(X).shape
+    (6, 2)
+    """
+    X = _check_vectors(X)
+    _, s, Vt = np.linalg.svd(X, full_matrices=False)
+    if isinstance(dim, str):
+        if dim != "auto":
+            raise ValueError(f"dim must be a positive int or 'auto', got {dim!r}.")
+        dim = estimate_rank(s, method=rank_method)
+    elif not 1 <= dim <= s.size:
+        raise ValueError(
+            f"dim={dim} is out of range: X of shape {X.shape} spans at most "
+            f"{s.size} dimensions."
+        )
+    basis = Vt[:dim].T
+    return (basis, s) if return_singular_values else basis
+
+
+def _check_vectors(X):
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2:
+        raise ValueError(
+            f"Expected a 2-D array of row vectors, got shape {X.shape}."
+        )
+    if X.size == 0:
+        raise ValueError(f"Expected a non-empty array, got shape {X.shape}.")
+    if not np.all(np.isfinite(X)):
+        raise ValueError("X contains NaN or infinity; remove or fill those rows.")
+    return X

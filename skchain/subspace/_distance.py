@@ -1,0 +1,77 @@
+"""Distances of vectors to subspaces."""
+
+import numpy as np
+
+
+def distance_to_subspace(X, basis, *, relative=False):
+    """Euclidean distance of each row of ``X`` to the span of ``basis``.
+
+    Parameters
+    ----------
+    X : array-like of shape (n_samples, n_features)
+        Row vectors.
+    basis : array-like of shape (n_features, dim)
+        Orthonormal columns, for instance from :func:`subspace_basis`.
+    relative : bool, default=False
+        Divide by the norm of each row, giving the sine of the angle between
+        the row and the subspace (0 for a zero row). Makes the distance
+        independent of the scale of each trajectory.
+
+    Returns
+    -------
+    distances : ndarray of shape (n_samples,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import distance_to_subspace
+    >>> distance_to_subspace([[3.0, 4.0], [1.0, 0.0]], np.array([[1.0], [0.0]]))
+    array([4., 0.])
+    """
+    return distances_to_subspaces(X, [basis], relative=relative)[:, 0]
+
+
+def distances_to_subspaces(X, bases, *, relative=False):
+    """Distance of each row of ``X`` to each subspace in ``bases``.
+
+    Parameters
+    ----------
+    X : array-like of shape (n_samples, n_features)
+        Row vectors.
+    bases : sequence of arrays of shape (n_features, dim_k)
+        Orthonormal bases; their dimensions may differ.
+    relative : bool, default=False
+        Divide by the norm of each row (see :func:`distance_to_subspace`).
+
+    Returns
+    -------
+    distances : ndarray of shape (n_samples, n_subspaces)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import distances_to_subspaces
+    >>> e = np.eye(3)
+    >>> distances_to_subspaces([[0.0, 0.0, 2.0]], [e[:, :2], e[:, 2:]])
+    array([[2., 0.]])
+    """
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2:
+        raise ValueError(f"X must be 2-D, got shape {X.shape}.")
+    bases = [np.asarray(b, dtype=float) for b in bases]
+    for k, b in enumerate(bases):
+        if b.ndim != 2 or b.shape[0] != X.shape[1]:
+            raise ValueError(
+                f"bases[{k}] has shape {b.shape}; expected ({X.shape[1]}, dim) "
+                f"to match the {X.shape[1]} features of X."
+            )
+    # The residual is formed explicitly rather than as ||x||^2 - ||Q^T x||^2,
+    # which cancels catastrophically for the small distances that matter.
+    distances = np.empty((X.shape[0], len(bases)))
+    for k, b in enumerate(bases):
+        distances[:, k] = np.linalg.norm(X - (X @ b) @ b.T, axis=1)
+    if relative:
+        norms = np.linalg.norm(X, axis=1)[:, None]
+        np.divide(distances, norms, out=distances, where=norms > 0)
+        distances[np.broadcast_to(norms == 0, distances.shape)] = 0.0
+    return distances

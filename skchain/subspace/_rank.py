@@ -1,0 +1,82 @@
+"""Rank of a data matrix by model selection on its singular values."""
+
+import numpy as np
+
+RANK_METHODS = ("lsa", "noise")
+
+
+def estimate_rank(X, *, method="lsa", kappa=1e-6, max_rank=None):
+    """Estimate the rank of a noisy data matrix.
+
+    Parameters
+    ----------
+    X : array-like of shape (n_samples, n_features)
+        The data, one vector per row.
+    method : {"lsa", "noise"}, default="lsa"
+        - ``"lsa"``: the model selection of Yan & Pollefeys [1]_,
+          ``argmin_r  s[r]**2 / sum(s[:r]**2) + kappa * r``: the energy left
+          out by a rank-``r`` model, traded against its size. ``kappa``
+          sets the trade-off and depends on the noise level relative to
+          the data's scale.
+        - ``"noise"``: the optimal hard threshold of Gavish & Donoho [2]_
+          for white noise of unknown level, ``omega(beta) * median(s)``,
+          ``beta`` the aspect ratio. It needs no tuning and adapts to the
+          noise, but assumes enough excess dimensions to see the noise.
+    kappa : float, default=1e-6
+        Penalty per dimension for ``method="lsa"``.
+    max_rank : int, default=None
+        Upper bound on the answer; defaults to ``min(X.shape)``.
+
+    Returns
+    -------
+    rank : int
+        At least 1.
+
+    References
+    ----------
+    .. [1] J. Yan and M. Pollefeys, "A General Framework for Motion
+       Segmentation", ECCV 2006.
+    .. [2] M. Gavish and D. Donoho, "The Optimal Hard Threshold for Singular
+       Values is 4/sqrt(3)", IEEE Trans. Inf. Theory 60(8), 2014.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace import estimate_rank
+    >>> rng = np.random.default_rng(0)
+    >>> X = rng.normal(size=(200, 3)) @ rng.normal(size=(3, 40))
+    >>> X += 1e-3 * rng.normal(size=X.shape)
+    >>> estimate_rank(X), estimate_rank(X, method="noise")
+    (3, 3)
+    """
+    X = np.asarray(X, dtype=float)
+    if X.ndim != 2 or X.size == 0:
+        raise ValueError(f"X must be a non-empty 2-D array, got shape {X.shape}.")
+    if not np.all(np.isfinite(X)):
+        raise ValueError("X contains NaN or infinity.")
+    s = np.linalg.svd(X, compute_uv=False)
+    return rank_from_singular_values(
+        s, X.shape, method=method, kappa=kappa, max_rank=max_rank
+    )
+
+
+def rank_from_singular_values(s, shape, *, method="lsa", kappa=1e-6, max_rank=None):
+    """:func:`estimate_rank` from the singular values ``s`` of a matrix of ``shape``."""
+    if method not in RANK_METHODS:
+        raise ValueError(f"method must be one of {RANK_METHODS}, got {method!r}.")
+    if kappa < 0:
+        raise ValueError(f"kappa must be non-negative, got {kappa}.")
+    s = np.sort(np.asarray(s, dtype=float))[::-1]
+    limit = s.size if max_rank is None else max(1, min(int(max_rank), s.size))
+    if s[0] == 0:
+        return 1
+    if method == "lsa":
+        energy = np.cumsum(s**2)
+        left_out = np.append(s[1:], 0.0) ** 2
+        r = np.arange(1, s.size + 1)
+        cost = left_out[:limit] / energy[:limit] + kappa * r[:limit]
+        return int(np.argmin(cost)) + 1
+    beta = min(shape) / max(shape)
+    omega = 0.56 * beta**3 - 0.95 * beta**2 + 1.82 * beta + 1.43
+    rank = int(np.count_nonzero(s > omega * np.median(s)))
+    return int(np.clip(rank, 1, limit))
