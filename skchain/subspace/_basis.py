@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ._rank import estimate_rank
+from ._rank import rank_from_singular_values
 
 # Relative size of the smallest R diagonal below which columns are taken as
 # linearly dependent: a few hundred ulps of the largest one.
@@ -103,7 +103,7 @@ def subspace_basis(X, dim="auto", *, rank_method="lsa", return_singular_values=F
     if isinstance(dim, str):
         if dim != "auto":
             raise ValueError(f"dim must be a positive int or 'auto', got {dim!r}.")
-        dim = estimate_rank(s, method=rank_method)
+        dim = rank_from_singular_values(s, X.shape, method=rank_method)
     elif not 1 <= dim <= s.size:
         raise ValueError(
             f"dim={dim} is out of range: X of shape {X.shape} spans at most "
