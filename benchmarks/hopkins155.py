@@ -22,7 +22,9 @@ from skchain import LocalSubspaceClustering
 from skchain.datasets import load_hopkins155, load_hopkins_sequence
 from skchain.metrics import segmentation_error
 
-PUBLISHED_LSA = dict(rank="sum", local_dim=4, n_neighbors=6, gamma=1.0, refine=None)
+PUBLISHED_LSA = dict(
+    rank="sum", local_dim=4, n_neighbors=6, gamma=1.0, affinity_neighbors=None, refine=None
+)
 
 
 def segment(sequence, params, random_state):
@@ -47,6 +49,12 @@ def main(argv=None):
         help="run the published LSA parameters instead of the defaults",
     )
     parser.add_argument("--params", default="{}", help="JSON of extra estimator parameters")
+    parser.add_argument(
+        "--coordinates",
+        choices=("normalized", "pixels"),
+        default="normalized",
+        help="the benchmark's normalized coordinates (its x, as in the literature) or pixels",
+    )
     parser.add_argument("--n-jobs", type=int, default=1, help="sequences in parallel")
     parser.add_argument("--random-state", type=int, default=0)
     parser.add_argument("--quiet", action="store_true", help="omit the per-sequence lines")
@@ -56,14 +64,14 @@ def main(argv=None):
 
     params = dict(PUBLISHED_LSA) if args.published_lsa else {}
     params.update(json.loads(args.params))
-    sequences = load_hopkins155(args.data)
+    sequences = load_hopkins155(args.data, coordinates=args.coordinates)
     start = time.perf_counter()
     results = Parallel(n_jobs=args.n_jobs)(
         delayed(segment)(s, params, args.random_state) for s in sequences
     )
     wall = time.perf_counter() - start
 
-    print(f"parameters: {params or 'defaults'}")
+    print(f"parameters: {params or 'defaults'}; coordinates: {args.coordinates}")
     if not args.quiet:
         print(f"{'sequence':<20} {'motions':>7} {'points':>6} {'error %':>8} {'seconds':>8}")
         for s, (error, seconds) in zip(sequences, results):
@@ -86,7 +94,7 @@ def main(argv=None):
 
     extra = os.path.join(args.data, "dancing")
     if os.path.isdir(extra):
-        dancing = load_hopkins_sequence(extra)
+        dancing = load_hopkins_sequence(extra, coordinates=args.coordinates)
         error, seconds = segment(dancing, params, args.random_state)
         print(
             f"dancing (not one of the 155): {dancing.n_motions} groups, "

@@ -53,7 +53,7 @@ def test_default_parameters_beat_published_lsa_on_all_155(hopkins):
         for s in hopkins
     ])
     assert 100 * errors.mean() <= 2.0
-    assert 100 * np.median(errors) <= 0.5
+    assert np.median(errors) == 0.0
 
 
 def test_bad_paths(tmp_path):

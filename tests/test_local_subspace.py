@@ -79,7 +79,7 @@ def test_rigid_motions_all_rank_rules():
 
 
 @pytest.mark.parametrize("assign", ["kmeans", "cluster_qr"])
-@pytest.mark.parametrize("refine", ["conservative", "nearest", None])
+@pytest.mark.parametrize("refine", ["ratio", "nearest", None])
 def test_label_assignment_and_refinement_options(assign, refine):
     X, labels = make_rigid_motions(n_motions=3, random_state=2)
     model = LocalSubspaceClustering(
@@ -94,8 +94,8 @@ def test_refinement_fixes_a_mislabelled_row():
     X, labels, _ = union_of_subspaces([4, 4], 20, 40, noise=1e-4, seed=4)
     wrong = labels.copy()
     wrong[:3] = 1  # three rows of segment 0 put into segment 1
-    for mode in ("conservative", "nearest"):
-        fixed, n_iter = refine_labels(X, wrong, 2, 4, mode=mode)
+    for mode in ("ratio", "nearest"):
+        fixed, n_iter = refine_labels(X, wrong, 2, 4, mode=mode, max_iter=5)
         np.testing.assert_array_equal(fixed, labels)
         assert n_iter >= 2
 
@@ -103,7 +103,8 @@ def test_refinement_fixes_a_mislabelled_row():
 def test_published_lsa_parameters_run():
     X, labels = make_rigid_motions(n_motions=2, random_state=3)
     model = LocalSubspaceClustering(
-        n_clusters=2, rank="sum", local_dim=4, n_neighbors=6, gamma=1.0, refine=None,
+        n_clusters=2, rank="sum", local_dim=4, n_neighbors=6, gamma=1.0,
+        affinity_neighbors=None, refine=None,
         random_state=0,
     ).fit(X)
     assert model.local_dim_ == 4 and model.rank_ == 8

@@ -10,9 +10,9 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
-from ..subspace import distances_to_subspaces, subspace_affinity
+from ..subspace import subspace_affinity
 from ..subspace._rank import rank_from_singular_values
-from ._refinement import REFINE_MODES, fit_segment_subspaces, refine_labels
+from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ._spectral import ASSIGN_LABELS, assign_labels, spectral_embedding
 
 
@@ -20,6 +20,23 @@ from ._spectral import ASSIGN_LABELS, assign_labels, spectral_embedding
 # and decompositions, for which starting BLAS and OpenMP threads costs more
 # than it saves (measured 3-4x slower with 2 threads on a busy 2-core box).
 _SERIAL_BELOW = 2_000
+
+
+def _keep_strongest(affinity, n_keep):
+    """Zero all but each row's ``n_keep`` strongest affinities (and itself).
+
+    Kept if either row keeps it, so the result stays symmetric. Weak
+    affinities between segments add up over many pairs and blur the
+    spectral embedding; dropping them sharpens it.
+    """
+    n = affinity.shape[0]
+    if n_keep is None or n_keep >= n - 1:
+        return affinity
+    strongest = np.argpartition(-affinity, n_keep, axis=1)[:, : n_keep + 1]
+    mask = np.zeros(affinity.shape, dtype=bool)
+    np.put_along_axis(mask, strongest, True, axis=1)
+    mask |= mask.T
+    return np.where(mask, affinity, 0.0)
 
 
 def _serial_if_small(n_samples):
@@ -40,11 +57,12 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
     2. fit a ``local_dim``-dimensional subspace to every row and its
        ``n_neighbors`` nearest neighbours (by angle, sign-blind);
     3. take the affinity of two rows as ``exp(-gamma * sum(sin(theta)**2))``,
-       ``theta`` the principal angles between their local subspaces;
+       ``theta`` the principal angles between their local subspaces, and
+       keep each row's ``affinity_neighbors`` strongest affinities;
     4. cluster the spectral embedding of that affinity;
-    5. optionally refine: fit one subspace of dimension ``segment_dim`` per
-       segment (robustly) and move the rows that fit another segment's
-       subspace but not their own.
+    5. optionally refine: fit one affine subspace of dimension
+       ``segment_dim`` per segment, robustly, and move the rows that fit
+       another segment's subspace much better than their own.
 
     Read more in the :ref:`User Guide <segmentation>`.
 
@@ -78,22 +96,36 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         separates segments more, since the exponent ``sum(sin**2)`` lies in
         ``[0, local_dim]`` and ``gamma=1`` leaves at most a ratio of
         ``e**4`` between the strongest and the weakest affinity.
+    affinity_neighbors : int or None, default=25
+        Affinities kept per row (the strongest, symmetrised); ``None`` keeps
+        the dense affinity of the published method. Many weak affinities
+        between segments add up and blur the spectral embedding.
     assign_labels : {"kmeans", "cluster_qr"}, default="kmeans"
         How labels are read from the spectral embedding: k-means with
         ``n_init`` restarts, or the deterministic column-pivoted QR.
     n_init : int, default=10
         Restarts of k-means.
-    refine : {"conservative", "nearest"} or None, default="conservative"
-        Final reassignment of rows to the segments' subspaces (step 5):
-        ``"conservative"`` moves only rows that are outliers of their own
-        segment and inliers of another; ``"nearest"`` moves every row to its
-        nearest subspace (k-subspaces); ``None`` keeps the spectral labels.
+    refine : {"ratio", "nearest"} or None, default="ratio"
+        Final reassignment of rows to the segments' affine subspaces
+        (step 5), each fitted robustly (trimming by leverage-corrected
+        residuals, so that a wrong member cannot hide by pulling the fit
+        onto itself):
+
+        - ``"ratio"``: residuals are measured in each segment's robust
+          standard deviations, and a row moves only when its own segment's
+          exceeds ``refine_ratio`` times the best other one's. Rows of a
+          degenerate motion lying close to a larger subspace stay put.
+        - ``"nearest"``: every row goes to its nearest subspace (one round
+          of k-subspaces).
+        - ``None``: keep the spectral labels.
     segment_dim : int, default=4
-        Dimension of the subspace fitted to each segment, used by the
-        refinement, :meth:`predict` and :meth:`subspace_distances`.
-    refine_threshold : float, default=5.0
-        Robust standard deviations of a segment's residuals beyond which a
-        row is its outlier, for ``refine="conservative"``.
+        Dimension of the affine subspace fitted to each segment, used by
+        the refinement, :meth:`predict` and :meth:`subspace_distances`.
+        A rigid motion under an affine camera spans 3 affine dimensions;
+        one more absorbs perspective effects and noise.
+    refine_ratio : float, default=2.0
+        How much better, in robust standard deviations, another segment
+        must fit a row for ``refine="ratio"`` to move it.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means. Pass an int for reproducible results.
     n_jobs : int, default=None
@@ -110,8 +142,11 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
     local_dim_ : int
         Dimension of the local subspaces actually used.
     subspaces_ : list of ndarray of shape (n_features, segment_dim)
-        Orthonormal basis of each segment's subspace, fitted robustly to its
-        rows (fewer columns for a segment with fewer rows).
+        Orthonormal basis of the directions of each segment's affine
+        subspace, fitted robustly to its rows (fewer columns for a segment
+        with fewer rows).
+    segment_means_ : list of ndarray of shape (n_features,)
+        A point of each segment's affine subspace (its robust mean).
     n_features_in_ : int
         Number of features seen during :meth:`fit`.
     feature_names_in_ : ndarray of shape (n_features_in_,)
@@ -126,10 +161,12 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
     Notes
     -----
     The published LSA [1]_ is ``LocalSubspaceClustering(n_clusters=n,
-    rank="sum", local_dim=4, n_neighbors=6, gamma=1.0, refine=None)``.
-    The defaults differ in ``gamma`` (4), ``n_neighbors`` (8) and the
-    conservative refinement; on Hopkins 155 these lower the mean
-    misclassification (``benchmarks/hopkins155.py`` prints the figures).
+    rank="sum", local_dim=4, n_neighbors=6, gamma=1.0,
+    affinity_neighbors=None, refine=None)``. The defaults differ in
+    ``gamma`` (4), ``n_neighbors`` (8), the sparsified affinity (25) and the
+    refinement; on Hopkins 155 these lower the mean misclassification from
+    about 4.8% to about 1.1% (``benchmarks/hopkins155.py`` prints the
+    figures, and the user guide gives the table).
 
     The affinity of all pairs is one matrix product: for orthonormal bases
     the sum of squared cosines of the principal angles is
@@ -170,9 +207,10 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         "gamma": [Interval(Real, 0, None, closed="neither")],
         "assign_labels": [StrOptions(set(ASSIGN_LABELS))],
         "n_init": [Interval(Integral, 1, None, closed="left")],
+        "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
         "refine": [StrOptions(set(REFINE_MODES)), None],
         "segment_dim": [Interval(Integral, 1, None, closed="left")],
-        "refine_threshold": [Interval(Real, 0, None, closed="neither")],
+        "refine_ratio": [Interval(Real, 1, None, closed="left")],
         "random_state": ["random_state"],
         "n_jobs": [Integral, None],
     }
@@ -186,11 +224,12 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         rank="sum",
         rank_kappa=1e-6,
         gamma=4.0,
+        affinity_neighbors=25,
         assign_labels="kmeans",
         n_init=10,
-        refine="conservative",
+        refine="ratio",
         segment_dim=4,
-        refine_threshold=5.0,
+        refine_ratio=2.0,
         random_state=None,
         n_jobs=None,
     ):
@@ -200,11 +239,12 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         self.rank = rank
         self.rank_kappa = rank_kappa
         self.gamma = gamma
+        self.affinity_neighbors = affinity_neighbors
         self.assign_labels = assign_labels
         self.n_init = n_init
         self.refine = refine
         self.segment_dim = segment_dim
-        self.refine_threshold = refine_threshold
+        self.refine_ratio = refine_ratio
         self.random_state = random_state
         self.n_jobs = n_jobs
 
@@ -235,7 +275,8 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         with _serial_if_small(n_samples):
             sphere = self._sphere_embedding(X)
             local_bases = self._local_subspaces(sphere)
-            self.affinity_matrix_ = subspace_affinity(local_bases) ** self.gamma
+            affinity = subspace_affinity(local_bases) ** self.gamma
+            self.affinity_matrix_ = _keep_strongest(affinity, self.affinity_neighbors)
             embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters)
             labels = assign_labels(
                 embedding,
@@ -251,10 +292,10 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
                     self.n_clusters,
                     self.segment_dim,
                     mode=self.refine,
-                    threshold=self.refine_threshold,
+                    ratio=self.refine_ratio,
                 )
             self.labels_ = labels
-            self.subspaces_, _ = fit_segment_subspaces(
+            self.segment_means_, self.subspaces_ = fit_segments(
                 X, labels, self.n_clusters, self.segment_dim
             )
         return self
@@ -310,7 +351,8 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         """
         check_is_fitted(self)
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        return distances_to_subspaces(X.astype(np.float64, copy=False), self.subspaces_)
+        X = X.astype(np.float64, copy=False)
+        return affine_distances(X, self.segment_means_, self.subspaces_)
 
     def predict(self, X):
         """Assign each row of ``X`` to the segment with the nearest subspace.

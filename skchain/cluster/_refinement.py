@@ -2,86 +2,112 @@
 
 import numpy as np
 
-from ..subspace import distances_to_subspaces
-
-REFINE_MODES = ("conservative", "nearest")
+REFINE_MODES = ("ratio", "nearest")
 
 # Consistency constant of the median absolute residual for Gaussian noise.
-_MAD_TO_SIGMA = 1.4826
+MAD_TO_SIGMA = 1.4826
+
+# Leverage is capped below 1 so that the corrected residual stays finite for a
+# row that alone defines a direction of the fit.
+_MAX_LEVERAGE = 1.0 - 1e-3
 
 
-def fit_segment_subspaces(X, labels, n_clusters, dim, *, n_trims=2, threshold=3.0):
-    """Fit one linear subspace per segment, robust to a few wrong members.
+def fit_affine_subspace(rows, dim, *, n_trims=2, threshold=3.0):
+    """Fit ``mean + span(basis)`` to ``rows``, robust to a few wrong members.
 
-    A least-squares fit (SVD) lets one far-away trajectory tilt the whole
-    subspace; after each fit the members whose residual exceeds
-    ``threshold`` robust standard deviations are left out of the next fit.
+    A least-squares fit lets a single wrong row pull one direction of the
+    subspace onto itself, after which its own residual is tiny and trimming
+    by residual never removes it (masking). Trimming instead by the
+    leverage-corrected residual ``r_i / (1 - h_i)``, ``h_i`` the row's
+    leverage in the fit (the squared norm of its row of the left singular
+    vectors, plus ``1/m`` for the mean), exposes such rows: a row that
+    defines a direction on its own has ``h_i`` close to 1.
 
     Parameters
     ----------
-    X : ndarray of shape (n_samples, n_features)
-    labels : ndarray of shape (n_samples,)
-        Segment of each row in ``0 .. n_clusters - 1``; other values (-1)
-        belong to no segment.
-    n_clusters : int
+    rows : ndarray of shape (m, n_features)
     dim : int
-        Dimension of each subspace, lowered for segments with fewer rows.
+        Dimension of the affine subspace, lowered to ``m - 1`` and to
+        ``n_features - 1``: a subspace filling the whole space would fit
+        every row exactly and tell segments apart by rounding errors.
     n_trims : int, default=2
-        Number of refits without the worst members.
+        Refits, each without the members whose corrected residual exceeds
+        ``threshold`` robust standard deviations.
     threshold : float, default=3.0
-        Robust standard deviations beyond which a member is left out.
 
     Returns
     -------
-    bases : list of ndarray of shape (n_features, dim_k)
-        Orthonormal bases; an empty segment gets a basis with 0 columns.
-    scales : ndarray of shape (n_clusters,)
-        Robust standard deviation of each segment's residuals.
+    mean : ndarray of shape (n_features,)
+    basis : ndarray of shape (n_features, dim)
+        Orthonormal directions of the subspace.
     """
-    bases, scales = [], np.empty(n_clusters)
+    m = rows.shape[0]
+    dim = min(dim, max(m - 1, 0), rows.shape[1] - 1)
+    keep = np.ones(m, dtype=bool)
+    for trim in range(n_trims + 1):
+        fit_rows = rows[keep]
+        mean = fit_rows.mean(axis=0)
+        u, _, vt = np.linalg.svd(fit_rows - mean, full_matrices=False)
+        basis = vt[:dim].T
+        if trim == n_trims:
+            break
+        centred = rows - mean
+        residuals = np.linalg.norm(centred - (centred @ basis) @ basis.T, axis=1)
+        leverage = np.zeros(m)
+        leverage[keep] = np.einsum("ij,ij->i", u[:, :dim], u[:, :dim]) + 1.0 / keep.sum()
+        corrected = residuals / (1.0 - np.minimum(leverage, _MAX_LEVERAGE))
+        new_keep = corrected <= threshold * MAD_TO_SIGMA * np.median(corrected)
+        # Keep the fit determined: never trim down to dim + 1 rows or fewer.
+        if np.count_nonzero(new_keep) <= dim + 1:
+            break
+        keep = new_keep
+    return mean, basis
+
+
+def affine_distances(X, means, bases):
+    """Distance of each row of ``X`` to each affine subspace, (n, n_segments)."""
+    distances = np.empty((X.shape[0], len(bases)))
+    for k, (mean, basis) in enumerate(zip(means, bases)):
+        centred = X - mean
+        distances[:, k] = np.linalg.norm(centred - (centred @ basis) @ basis.T, axis=1)
+    return distances
+
+
+def fit_segments(X, labels, n_clusters, dim):
+    """Robust affine subspace of every segment; an empty one gets NaN."""
+    means, bases = [], []
     for k in range(n_clusters):
         members = X[labels == k]
-        d = min(dim, members.shape[0], X.shape[1])
-        fit_rows = members
-        for trim in range(n_trims + 1):
-            basis = _top_right_singular_vectors(fit_rows, d)
-            residuals = distances_to_subspaces(members, [basis])[:, 0]
-            scale = _MAD_TO_SIGMA * np.median(residuals) if residuals.size else 0.0
-            if trim == n_trims:
-                break
-            keep = residuals <= threshold * scale
-            # Keep the fit determined: never trim below d + 1 rows.
-            if np.count_nonzero(keep) <= d:
-                break
-            fit_rows = members[keep]
+        if members.shape[0] == 0:
+            means.append(np.full(X.shape[1], np.nan))
+            bases.append(np.zeros((X.shape[1], 0)))
+            continue
+        mean, basis = fit_affine_subspace(members, dim)
+        means.append(mean)
         bases.append(basis)
-        scales[k] = scale
-    return bases, scales
+    return means, bases
 
 
-def refine_labels(X, labels, n_clusters, dim, *, mode="conservative", threshold=5.0, max_iter=10):
-    """Reassign rows to segment subspaces fitted to the current labels.
+def refine_labels(X, labels, n_clusters, dim, *, mode="ratio", ratio=2.0, max_iter=1):
+    """Reassign rows to the segments' robustly fitted affine subspaces.
 
     Parameters
     ----------
     X : ndarray of shape (n_samples, n_features)
     labels : ndarray of shape (n_samples,)
     n_clusters, dim : int
-        Number of segments and dimension of their subspaces.
-    mode : {"conservative", "nearest"}, default="conservative"
-        - ``"nearest"``: every row goes to its nearest subspace (k-subspaces
-          iterations). Exact for well-separated subspaces, but pulls points
-          of a degenerate (lower-dimensional) motion into a larger subspace
-          that nearly contains it.
-        - ``"conservative"``: a row moves only when it is an outlier of its
-          own segment (residual above ``threshold`` robust standard
-          deviations) and an inlier of another; it then joins the segment
-          where its residual is smallest in standard deviations.
-    threshold : float, default=5.0
-        Robust standard deviations for ``"conservative"``.
-    max_iter : int, default=10
-        Maximum number of fit-and-reassign rounds; stops earlier when no
-        label changes.
+        Number of segments and dimension of their affine subspaces.
+    mode : {"ratio", "nearest"}, default="ratio"
+        - ``"ratio"``: each segment's residuals are measured in its own
+          robust standard deviations; a row moves only when its residual
+          to its own segment is more than ``ratio`` times its residual to
+          the best other one. Rows of a degenerate (lower-dimensional)
+          motion, close to a larger subspace that nearly contains it, stay.
+        - ``"nearest"``: every row goes to the nearest subspace
+          (k-subspaces), which pulls such rows away.
+    ratio : float, default=2.0
+    max_iter : int, default=1
+        Fit-and-reassign rounds; stops earlier when no label changes.
 
     Returns
     -------
@@ -92,27 +118,28 @@ def refine_labels(X, labels, n_clusters, dim, *, mode="conservative", threshold=
     labels = labels.copy()
     rows = np.arange(X.shape[0])
     for n_iter in range(1, max_iter + 1):
-        bases, scales = fit_segment_subspaces(X, labels, n_clusters, dim)
-        residuals = distances_to_subspaces(X, bases)
+        means, bases = fit_segments(X, labels, n_clusters, dim)
+        distances = affine_distances(X, means, bases)
         if mode == "nearest":
-            new = residuals.argmin(axis=1)
+            new = np.nan_to_num(distances, nan=np.inf).argmin(axis=1)
         else:
+            scales = np.array([
+                MAD_TO_SIGMA * np.median(distances[labels == k, k])
+                if np.any(labels == k) else np.nan
+                for k in range(n_clusters)
+            ])
             with np.errstate(divide="ignore", invalid="ignore"):
-                # Empty or exact segments: 0/0 -> never an inlier target.
-                in_sigmas = np.where(scales > 0, residuals / scales, np.inf)
-            best = in_sigmas.argmin(axis=1)
-            moves = (in_sigmas[rows, labels] > threshold) & (
-                in_sigmas[rows, best] <= threshold
-            )
+                in_sigmas = np.where(distances == 0, 0.0, distances / scales)
+            # An exactly fitted segment (scale 0) keeps its rows and takes no
+            # other; an empty one (NaN) takes none.
+            in_sigmas[~np.isfinite(in_sigmas)] = np.inf
+            own = in_sigmas[rows, labels]
+            others = in_sigmas.copy()
+            others[rows, labels] = np.inf
+            best = others.argmin(axis=1)
+            moves = own > ratio * others[rows, best]
             new = np.where(moves, best, labels)
         if np.array_equal(new, labels):
             break
         labels = new
     return labels, n_iter
-
-
-def _top_right_singular_vectors(rows, d):
-    if d == 0:
-        return np.zeros((rows.shape[1], 0))
-    _, _, vt = np.linalg.svd(rows, full_matrices=False)
-    return vt[:d].T
