@@ -1,0 +1,282 @@
+"""The whole method: segmentation, outlier rejection, kinematic chains."""
+
+import warnings
+from numbers import Integral, Real
+
+import numpy as np
+from sklearn.base import BaseEstimator, ClusterMixin, _fit_context, clone
+from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from ..cluster import LocalSubspaceClustering
+from ..outliers import SubspaceRANSAC
+from ..outliers._ransac import RIGID_DIM
+from ..subspace import distances_to_subspaces
+from ._link_types import axis_statistic
+from ._links import link_position
+from ._proximity import center_image, motion_subspaces, proximity_matrices
+from ._trees import grow_chains, proximity_graph, split_threshold
+
+
+def _drop_tiny_segments(labels):
+    """Mark segments too small for a rigid motion subspace as outliers, with a warning."""
+    ids, counts = np.unique(labels[labels >= 0], return_counts=True)
+    tiny = ids[counts <= RIGID_DIM]
+    if tiny.size:
+        warnings.warn(
+            f"The segmentation produced part(s) {tiny.tolist()} with at most "
+            f"{RIGID_DIM} trajectories, too few for a motion subspace; their "
+            f"trajectories are marked as outliers (-1) and the chain has "
+            f"{ids.size - tiny.size} parts. Fewer parts (n_clusters) may fit "
+            f"the scene better.",
+            UserWarning,
+        )
+        labels = np.where(np.isin(labels, tiny), -1, labels)
+    return labels
+
+
+class KinematicChainEstimator(ClusterMixin, BaseEstimator):
+    """Kinematic chains of articulated objects from feature trajectories.
+
+    The method of Yan & Pollefeys [1]_:
+
+    1. segment the trajectories into parts (``segmenter``);
+    2. fit each part's motion subspace robustly and mark the trajectories
+       that do not fit as outliers (``outlier_rejector``);
+    3. build the proximity graph of the parts, each edge weighted by the
+       smallest principal angle between their motion subspaces (near 0 for
+       linked parts, whose subspaces intersect);
+    4. span it with minimum trees, one per object, refusing links above
+       ``threshold`` (Algorithm 2 of [1]_);
+    5. type every link from its second principal angle (an **axis** shares
+       two dimensions, a **joint** one) and locate it by intersecting the
+       two parts' trajectory spaces.
+
+    Read more in the :ref:`User Guide <chains>`.
+
+    Parameters
+    ----------
+    n_clusters : int, default=None
+        Number of parts, passed to the default segmenter. Required unless
+        ``segmenter`` is given.
+    segmenter : estimator or None, default=None
+        A clusterer with ``fit`` and ``labels_``; cloned. ``None`` uses
+        ``LocalSubspaceClustering(n_clusters, rank="noise",
+        random_state=random_state)``: the rank is estimated, since linked
+        parts' subspaces intersect and their sum has fewer than 4 dimensions
+        per part.
+    outlier_rejector : estimator, "passthrough" or None, default=None
+        An estimator with ``fit(X, labels)`` and ``labels_`` (-1 for
+        outliers); cloned. ``None`` uses
+        ``SubspaceRANSAC(random_state=random_state)``; ``"passthrough"``
+        keeps every trajectory and fits each part's subspace (dimension 4)
+        by least squares.
+    threshold : float or "auto", default="auto"
+        Largest smallest-angle (radians) of a link; parts farther apart
+        belong to different objects. The paper used 0.1. ``"auto"`` takes
+        3 times the median edge angle of the minimum spanning tree: links
+        sit at the noise floor, unrelated objects well above it.
+    axis_cutoff : float, default=25.0
+        A link is an axis when sharing a second direction costs its two
+        parts less than ``axis_cutoff`` times the noise energy of one
+        direction (see Notes and :func:`skchain.chain.axis_statistic`).
+    random_state : int, RandomState instance or None, default=None
+        Passed to the default segmenter and outlier rejector.
+
+    Attributes
+    ----------
+    labels_ : ndarray of shape (n_samples,)
+        Part of each trajectory, -1 for outliers.
+    segments_ : ndarray of shape (n_segments,)
+        The part labels, ascending; rows and columns of ``proximity_``.
+    proximity_ : ndarray of shape (n_segments, n_segments)
+        Smallest principal angle between the parts' motion subspaces (the
+        paper's Table 1), radians.
+    second_proximity_ : ndarray of shape (n_segments, n_segments)
+        Second smallest principal angle (the paper's Table 2).
+    subspaces_ : list of ndarray of shape (n_features, dim_k)
+        Orthonormal basis of each part's motion subspace, in centred image
+        coordinates (see :func:`skchain.chain.center_image`).
+    graph_ : networkx.Graph
+        The complete proximity graph: nodes are part labels (attributes
+        ``n_trajectories``, ``dim``), edges carry ``angle`` and
+        ``second_angle``.
+    chains_ : list of networkx.Graph
+        One tree per articulated object, largest first. Nodes as in
+        ``graph_``; each edge has ``angle``, ``second_angle``,
+        ``axis_statistic``, ``type`` (``"joint"`` or ``"axis"``), ``position`` (the joint's image
+        trajectory, shape (n_frames, 2)) and, for an axis, ``axis_points``
+        (two points of the axis, shape (2, n_frames, 2)).
+    threshold_ : float
+        The splitting threshold used.
+    segmenter_, outlier_rejector_ : estimator
+        The fitted steps (``outlier_rejector_`` is None for passthrough).
+    n_features_in_ : int
+
+    Notes
+    -----
+    **Joint or axis.** An axis shares a second direction between the two
+    parts' subspaces, so their second principal angle is small, but only
+    as small as noise allows: the shared direction of a hinge is the image
+    of the hinge axis, along which a limb is often thin, and noise tilts it
+    a lot. The rule therefore weighs the second angle by the data: the
+    energy the two parts lose when forced to share their second principal
+    direction, in units of the noise energy of one direction (estimated
+    from the parts' own residuals). An energy ratio, it depends on neither
+    the scene's scale nor the noise level.
+
+    **Centring.** The chain is computed in image coordinates whose origin
+    is the centroid of all tracks; see :func:`skchain.chain.center_image`.
+
+    References
+    ----------
+    .. [1] J. Yan and M. Pollefeys, "Automatic Kinematic Chain Building from
+       Feature Trajectories of Articulated Objects", CVPR 2006.
+
+    Examples
+    --------
+    >>> from skchain import KinematicChainEstimator
+    >>> from skchain.datasets import make_articulated
+    >>> scene = make_articulated("arm", noise=0.5, random_state=0)
+    >>> model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
+    >>> len(model.chains_), model.chains_[0].number_of_edges()
+    (1, 4)
+    >>> sorted(t for _, _, t in model.chains_[0].edges(data="type"))
+    ['axis', 'axis', 'joint', 'joint']
+    """
+
+    _parameter_constraints: dict = {
+        "n_clusters": [Interval(Integral, 1, None, closed="left"), None],
+        "segmenter": [HasMethods(["fit"]), None],
+        "outlier_rejector": [HasMethods(["fit"]), StrOptions({"passthrough"}), None],
+        "threshold": [Interval(Real, 0, None, closed="neither"), StrOptions({"auto"})],
+        "axis_cutoff": [Interval(Real, 0, None, closed="neither")],
+        "random_state": ["random_state"],
+    }
+
+    def __init__(
+        self,
+        n_clusters=None,
+        *,
+        segmenter=None,
+        outlier_rejector=None,
+        threshold="auto",
+        axis_cutoff=25.0,
+        random_state=None,
+    ):
+        self.n_clusters = n_clusters
+        self.segmenter = segmenter
+        self.outlier_rejector = outlier_rejector
+        self.threshold = threshold
+        self.axis_cutoff = axis_cutoff
+        self.random_state = random_state
+
+    @_fit_context(prefer_skip_nested_validation=False)
+    def fit(self, X, y=None):
+        """Segment the trajectories, reject outliers and build the chains.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_trajectories, 2 * n_frames)
+            Rows ``x_1, y_1, x_2, y_2, ...``.
+        y : Ignored
+            Not used, present for API consistency.
+
+        Returns
+        -------
+        self : object
+        """
+        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+        X = X.astype(np.float64, copy=False)
+        if X.shape[1] % 2:
+            raise ValueError(
+                f"X has {X.shape[1]} columns; trajectories need an x and a y per "
+                f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
+            )
+        self.segmenter_ = self._make_segmenter()
+        labels = _drop_tiny_segments(np.asarray(self.segmenter_.fit(X).labels_))
+        self.outlier_rejector_ = self._make_outlier_rejector()
+        if self.outlier_rejector_ is None:
+            dims_of = dict.fromkeys(np.unique(labels[labels >= 0]).tolist(), RIGID_DIM)
+        else:
+            self.outlier_rejector_.fit(X, labels)
+            labels = np.asarray(self.outlier_rejector_.labels_)
+            dims_of = dict(zip(self.outlier_rejector_.segments_.tolist(),
+                               self.outlier_rejector_.dims_.tolist()))
+        self.labels_ = labels
+        self.segments_ = np.unique(labels[labels >= 0])
+        sizes = np.array([np.count_nonzero(labels == s) for s in self.segments_])
+        dims = np.array([dims_of[int(s)] for s in self.segments_])
+        too_small = sizes <= dims
+        if np.any(too_small):
+            k = int(np.argmax(too_small))
+            raise ValueError(
+                f"Part {self.segments_[k]} keeps {sizes[k]} trajectories, too few "
+                f"for its {dims[k]}-dimensional motion subspace (at least "
+                f"{dims[k] + 1} are needed). Use fewer parts (n_clusters) or "
+                f"track more points."
+            )
+
+        centred, self.image_origin_ = center_image(X)
+        self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)
+        self.proximity_, self.second_proximity_ = proximity_matrices(self.subspaces_)
+        self.graph_ = proximity_graph(
+            self.proximity_, self.second_proximity_, self.segments_, sizes, dims
+        )
+        self.threshold_ = split_threshold(self.graph_, self.threshold)
+        self.chains_ = grow_chains(self.graph_, self.threshold_)
+        index = {int(s): k for k, s in enumerate(self.segments_)}
+        for chain in self.chains_:
+            for a, b, edge in chain.edges(data=True):
+                edge["axis_statistic"] = axis_statistic(
+                    centred[labels == a], centred[labels == b],
+                    self.subspaces_[index[a]], self.subspaces_[index[b]],
+                )
+                edge["type"] = "axis" if edge["axis_statistic"] < self.axis_cutoff else "joint"
+                edge["position"], axis_points = link_position(
+                    X[labels == a], X[labels == b],
+                    chain.nodes[a]["dim"], chain.nodes[b]["dim"], edge["type"],
+                )
+                if axis_points is not None:
+                    edge["axis_points"] = axis_points
+        return self
+
+    def _make_segmenter(self):
+        if self.segmenter is None:
+            if self.n_clusters is None:
+                raise ValueError(
+                    "Pass the number of parts as n_clusters, or a segmenter "
+                    "configured with it."
+                )
+            # Linked parts' subspaces intersect, so their sum has fewer than
+            # 4 dimensions per part: the projection's rank is estimated.
+            return LocalSubspaceClustering(
+                self.n_clusters, rank="noise", random_state=self.random_state
+            )
+        return clone(self.segmenter)
+
+    def _make_outlier_rejector(self):
+        if self.outlier_rejector == "passthrough":
+            return None
+        if self.outlier_rejector is None:
+            return SubspaceRANSAC(random_state=self.random_state)
+        return clone(self.outlier_rejector)
+
+    def predict(self, X):
+        """Part of each trajectory by nearest motion subspace, -1 if none fits.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_trajectories, 2 * n_frames)
+            New trajectories over the same frames.
+
+        Returns
+        -------
+        labels : ndarray of shape (n_trajectories,)
+        """
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = X.astype(np.float64, copy=False) - np.tile(self.image_origin_, X.shape[1] // 2)
+        distances = distances_to_subspaces(X, self.subspaces_)
+        nearest = distances.argmin(axis=1)
+        return self.segments_[nearest]

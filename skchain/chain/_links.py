@@ -1,0 +1,65 @@
+"""Where two linked parts meet: the intersection of their trajectory spaces."""
+
+import numpy as np
+
+
+def _affine_hull(rows, dim):
+    """Mean trajectory and orthonormal directions of a part's affine hull."""
+    mean = rows.mean(axis=0)
+    _, _, vt = np.linalg.svd(rows - mean, full_matrices=False)
+    return mean, vt[:dim].T
+
+
+def link_position(rows_a, rows_b, dim_a, dim_b, link_type):
+    """Image trajectory of the point (or axis) where two parts are linked.
+
+    A point fixed to a rigid part moves as an affine combination of the
+    part's trajectories: it lies on the part's affine hull, ``mean +
+    span(directions)`` of dimension ``dim - 1``. The joint is fixed to both
+    parts, so it lies where the two hulls meet:
+    ``mean_a + A_a @ u = mean_b + A_b @ v``, solved in least squares. For a
+    joint the hulls meet in one point; for an axis in a line, the system
+    has one near-null direction, and every point ``p + t * direction`` of
+    the line is a point of the axis.
+
+    Parameters
+    ----------
+    rows_a, rows_b : ndarray of shape (n_a, 2 * n_frames), (n_b, 2 * n_frames)
+        The two parts' (inlier) trajectories.
+    dim_a, dim_b : int
+        Dimensions of their linear motion subspaces (4 for rigid parts).
+    link_type : {"joint", "axis"}
+
+    Returns
+    -------
+    position : ndarray of shape (n_frames, 2)
+        The joint's image trajectory; for an axis, the point of the axis
+        closest (over the whole sequence) to the two parts' mean trajectory.
+    axis_points : ndarray of shape (2, n_frames, 2) or None
+        For an axis, ``position`` and a second point of the axis, as far
+        from it as the parts' typical extent; None for a joint.
+    """
+    mean_a, dirs_a = _affine_hull(rows_a, dim_a - 1)
+    mean_b, dirs_b = _affine_hull(rows_b, dim_b - 1)
+    system = np.hstack([dirs_a, -dirs_b])
+    u, s, vt = np.linalg.svd(system, full_matrices=False)
+    # An axis leaves one direction undetermined: solve without it.
+    keep = s.size - 1 if link_type == "axis" else s.size
+    coef = vt[:keep].T @ ((u[:, :keep].T @ (mean_b - mean_a)) / s[:keep])
+    n_a = dirs_a.shape[1]
+    # The two sides agree up to noise; their average is the estimate.
+    point = 0.5 * (mean_a + dirs_a @ coef[:n_a] + mean_b + dirs_b @ coef[n_a:])
+    n_frames = point.size // 2
+    if link_type != "axis":
+        return point.reshape(n_frames, 2), None
+    null = vt[-1]
+    direction = 0.5 * (dirs_a @ null[:n_a] + dirs_b @ null[n_a:])
+    # Slide along the axis to the point nearest the parts' mean trajectory,
+    # then step one typical part extent along it.
+    centre = 0.5 * (mean_a + mean_b)
+    point = point + direction * (direction @ (centre - point)) / (direction @ direction)
+    spread = np.sqrt(np.mean(np.vstack([rows_a - mean_a, rows_b - mean_b]) ** 2) * 2)
+    per_frame = np.linalg.norm(direction.reshape(n_frames, 2), axis=1).mean()
+    second = point + direction * (spread / per_frame)
+    position = point.reshape(n_frames, 2)
+    return position, np.stack([position, second.reshape(n_frames, 2)])

@@ -1,0 +1,5 @@
+"""Outlier rejection inside segments."""
+
+from ._ransac import SubspaceRANSAC
+
+__all__ = ["SubspaceRANSAC"]

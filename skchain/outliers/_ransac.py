@@ -1,0 +1,284 @@
+"""RANSAC fitting of each segment's motion subspace; outliers get label -1."""
+
+from numbers import Integral, Real
+
+import numpy as np
+from sklearn.base import BaseEstimator, _fit_context
+from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.validation import column_or_1d, validate_data
+
+from ..subspace import distances_to_subspaces
+from ..subspace._rank import rank_from_singular_values
+
+# Dimension of a rigid part's motion subspace under an affine camera.
+RIGID_DIM = 4
+
+# Inlier residuals of Gaussian noise concentrate near their median (they are
+# chi-distributed with 2F - d degrees of freedom), so a small multiple of the
+# median keeps them all while rejecting trajectories that belong elsewhere.
+_THRESHOLD_PER_MEDIAN = 2.5
+
+# Trials are drawn and scored this many at a time, in one batched product.
+_BATCH = 64
+
+
+class SubspaceRANSAC(BaseEstimator):
+    """Fit each segment's motion subspace by RANSAC and mark its outliers.
+
+    For every segment of ``y``, minimal samples of ``dim`` trajectories span
+    candidate subspaces; the candidate that best explains the segment
+    wins, is refitted to its inliers by least squares, and the
+    trajectories farther from it than ``residual_threshold`` get the label
+    -1. Rows are never dropped: ``labels_`` has one entry per row of ``X``.
+
+    Parameters
+    ----------
+    dim : int or "auto", default="auto"
+        Dimension of each segment's subspace. A rigid part under an affine
+        camera spans 4; a non-rigid part made of ``K`` key shapes up to
+        ``3K + 1``. ``"auto"`` starts from 4 and raises the dimension while
+        the inliers' singular values (Gavish-Donoho threshold) show more,
+        up to ``max_dim``.
+    max_dim : int, default=10
+        Largest dimension ``dim="auto"`` may choose.
+    max_trials : int, default=200
+        Most minimal samples drawn per segment.
+    stop_probability : float, default=0.99
+        Stop drawing once an all-inlier sample has been drawn with this
+        probability, given the inlier fraction found so far.
+    residual_threshold : float or None, default=None
+        Largest distance (in the units of ``X``) of an inlier to its
+        segment's subspace. ``None`` sets it per segment to 2.5 times the
+        median distance to a least-median-of-squares fit, which adapts to
+        the noise and is independent of the scene's scale.
+    random_state : int, RandomState instance or None, default=None
+        Seeds the sampling.
+
+    Attributes
+    ----------
+    labels_ : ndarray of shape (n_samples,)
+        Segment of each row, -1 for outliers (and for rows that came in
+        with -1).
+    inlier_mask_ : ndarray of shape (n_samples,), dtype=bool
+        ``labels_ != -1``.
+    segments_ : ndarray of shape (n_segments,)
+        The segment labels found in ``y``, ascending.
+    subspaces_ : list of ndarray of shape (n_features, dim_k)
+        Orthonormal basis of each segment's subspace, fitted to its inliers,
+        in the order of ``segments_``.
+    dims_ : ndarray of shape (n_segments,)
+        Dimension of each subspace.
+    residual_thresholds_ : ndarray of shape (n_segments,)
+        Threshold used for each segment.
+    n_trials_ : ndarray of shape (n_segments,)
+        Samples drawn for each segment.
+    n_features_in_ : int
+        Number of features seen during :meth:`fit`.
+
+    See Also
+    --------
+    sklearn.linear_model.RANSACRegressor : RANSAC for regression.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain import SubspaceRANSAC
+    >>> from skchain.datasets import make_articulated
+    >>> scene = make_articulated("arm", outlier_fraction=0.1, random_state=0)
+    >>> # Give each outlier some part's label, as a segmentation would.
+    >>> y = np.where(scene.labels < 0, 0, scene.labels)
+    >>> ransac = SubspaceRANSAC(dim=4, random_state=0).fit(scene.X, y)
+    >>> bool((ransac.labels_[scene.labels < 0] == -1).all())
+    True
+    >>> float((ransac.labels_ == scene.labels).mean())
+    1.0
+    """
+
+    _parameter_constraints: dict = {
+        "dim": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
+        "max_dim": [Interval(Integral, 1, None, closed="left")],
+        "max_trials": [Interval(Integral, 1, None, closed="left")],
+        "stop_probability": [Interval(Real, 0, 1, closed="both")],
+        "residual_threshold": [Interval(Real, 0, None, closed="left"), None],
+        "random_state": ["random_state"],
+    }
+
+    def __init__(
+        self,
+        dim="auto",
+        *,
+        max_dim=10,
+        max_trials=200,
+        stop_probability=0.99,
+        residual_threshold=None,
+        random_state=None,
+    ):
+        self.dim = dim
+        self.max_dim = max_dim
+        self.max_trials = max_trials
+        self.stop_probability = stop_probability
+        self.residual_threshold = residual_threshold
+        self.random_state = random_state
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y):
+        """Fit each segment's subspace and find the outliers.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            Trajectories, one per row.
+        y : array-like of shape (n_samples,)
+            Segment label of each row (integers); -1 marks rows already
+            known to be outliers.
+
+        Returns
+        -------
+        self : object
+        """
+        X = validate_data(self, X, dtype=[np.float64, np.float32])
+        X = X.astype(np.float64, copy=False)
+        labels = _check_segment_labels(y, X.shape[0])
+        rng = check_random_state(self.random_state)
+        self.segments_ = np.unique(labels[labels >= 0])
+        self.labels_ = np.full(X.shape[0], -1)
+        self.subspaces_, dims, thresholds, trials = [], [], [], []
+        for segment in self.segments_:
+            members = np.flatnonzero(labels == segment)
+            basis, inliers, threshold, n_trials = self._fit_segment(X[members], segment, rng)
+            self.labels_[members[inliers]] = segment
+            self.subspaces_.append(basis)
+            dims.append(basis.shape[1])
+            thresholds.append(threshold)
+            trials.append(n_trials)
+        self.dims_ = np.array(dims, dtype=int)
+        self.residual_thresholds_ = np.array(thresholds)
+        self.n_trials_ = np.array(trials, dtype=int)
+        self.inlier_mask_ = self.labels_ >= 0
+        return self
+
+    def fit_predict(self, X, y):
+        """Fit, then return ``labels_`` (segment labels, -1 for outliers).
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+        y : array-like of shape (n_samples,)
+            Segment labels.
+
+        Returns
+        -------
+        labels : ndarray of shape (n_samples,)
+        """
+        return self.fit(X, y).labels_
+
+    def _fit_segment(self, rows, segment, rng):
+        m = rows.shape[0]
+        dim = RIGID_DIM if self.dim == "auto" else self.dim
+        if m <= dim:
+            raise ValueError(
+                f"Segment {segment} has {m} trajectories, too few to fit and "
+                f"check a {dim}-dimensional subspace (it needs at least "
+                f"{dim + 1}). Lower dim, use fewer segments, or merge this one."
+            )
+        dim = min(dim, rows.shape[1])
+        while True:
+            basis, inliers, threshold, n_trials = self._ransac(rows, dim, rng)
+            if self.dim != "auto":
+                break
+            # Raise the dimension while the inliers show more structure than
+            # noise (a non-rigid part), within what the segment can support.
+            kept = rows[inliers]
+            s = np.linalg.svd(kept, compute_uv=False)
+            seen = rank_from_singular_values(s, kept.shape, method="noise")
+            larger = min(seen, self.max_dim, m - 1, rows.shape[1])
+            if larger <= dim:
+                break
+            dim = larger
+        return basis, inliers, threshold, n_trials
+
+    def _ransac(self, rows, dim, rng):
+        """Best subspace of ``dim`` dimensions over minimal samples of ``rows``."""
+        m = rows.shape[0]
+        best_score, best_basis = np.inf, None
+        needed, n_trials = self.max_trials, 0
+        while n_trials < min(needed, self.max_trials):
+            batch = min(_BATCH, self.max_trials - n_trials)
+            samples = np.argsort(rng.random_sample((batch, m)), axis=1)[:, :dim]
+            bases, _ = np.linalg.qr(np.swapaxes(rows[samples], 1, 2))
+            coef = np.einsum("md,tdk->tmk", rows, bases)
+            residuals = np.linalg.norm(
+                rows[None] - np.einsum("tmk,tdk->tmd", coef, bases), axis=2
+            )
+            if self.residual_threshold is None:
+                # Least median of squares: no threshold needed to score.
+                scores = np.median(residuals, axis=1)
+            else:
+                scores = -np.count_nonzero(residuals <= self.residual_threshold, axis=1)
+            k = int(np.argmin(scores))
+            if scores[k] < best_score:
+                best_score, best_basis = scores[k], bases[k]
+                best_residuals = residuals[k]
+            n_trials += batch
+            threshold = self._threshold(best_residuals)
+            inlier_ratio = np.count_nonzero(best_residuals <= threshold) / m
+            needed = _trials_needed(inlier_ratio, dim, self.stop_probability)
+        # Refit on the winner's inliers by least squares.
+        threshold = self._threshold(best_residuals)
+        inliers = best_residuals <= threshold
+        if np.count_nonzero(inliers) >= dim:
+            _, _, vt = np.linalg.svd(rows[inliers], full_matrices=False)
+            basis = vt[:dim].T
+            residuals = distances_to_subspaces(rows, [basis])[:, 0]
+            threshold = self._threshold(residuals)
+            inliers = residuals <= threshold
+        else:
+            basis = best_basis
+        return basis, inliers, threshold, n_trials
+
+    def _threshold(self, residuals):
+        if self.residual_threshold is not None:
+            return float(self.residual_threshold)
+        return float(_THRESHOLD_PER_MEDIAN * np.median(residuals))
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.target_tags.required = True
+        return tags
+
+
+def _trials_needed(inlier_ratio, dim, probability):
+    """Samples needed to draw one all-inlier sample with ``probability``."""
+    good = inlier_ratio**dim
+    if good >= 1.0:
+        return 1
+    if good <= 0.0 or probability >= 1.0:
+        return np.inf
+    return int(np.ceil(np.log(1.0 - probability) / np.log(1.0 - good)))
+
+
+def _check_segment_labels(y, n_samples):
+    if y is None:
+        raise ValueError(
+            "SubspaceRANSAC needs the segment label of every trajectory as y, "
+            "for instance LocalSubspaceClustering(...).fit(X).labels_."
+        )
+    labels = column_or_1d(y, warn=True)
+    if labels.shape[0] != n_samples:
+        raise ValueError(
+            f"y has {labels.shape[0]} labels for {n_samples} trajectories; "
+            f"pass one segment label per row of X."
+        )
+    if labels.dtype.kind not in "iub":
+        if labels.dtype.kind == "f" and np.all(np.isfinite(labels)) and np.all(labels == np.round(labels)):
+            labels = labels.astype(int)
+        else:
+            raise ValueError(
+                f"y must hold integer segment labels (-1 for outliers), got "
+                f"dtype {labels.dtype}."
+            )
+    labels = labels.astype(int)
+    if np.any(labels < -1):
+        raise ValueError("Segment labels must be >= 0, or -1 for outliers.")
+    return labels
