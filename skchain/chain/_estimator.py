@@ -18,20 +18,25 @@ from ._proximity import center_image, motion_subspaces, proximity_matrices
 from ._trees import grow_chains, proximity_graph, split_threshold
 
 
-def _drop_tiny_segments(labels):
-    """Mark segments too small for a rigid motion subspace as outliers, with a warning."""
+def _drop_small_parts(labels, dims_of=None):
+    """Mark parts too small for their motion subspace as outliers, with a warning.
+
+    A part needs more trajectories than its subspace has dimensions, or its
+    subspace is not determined (and says nothing about its links).
+    """
     ids, counts = np.unique(labels[labels >= 0], return_counts=True)
-    tiny = ids[counts <= RIGID_DIM]
-    if tiny.size:
+    dims = np.array([RIGID_DIM if dims_of is None else dims_of[int(i)] for i in ids])
+    small = ids[counts <= dims]
+    if small.size:
         warnings.warn(
-            f"The segmentation produced part(s) {tiny.tolist()} with at most "
-            f"{RIGID_DIM} trajectories, too few for a motion subspace; their "
-            f"trajectories are marked as outliers (-1) and the chain has "
-            f"{ids.size - tiny.size} parts. Fewer parts (n_clusters) may fit "
-            f"the scene better.",
+            f"Part(s) {small.tolist()} kept too few trajectories for a motion "
+            f"subspace (at most its dimension, {RIGID_DIM} for a rigid part); "
+            f"their trajectories are marked as outliers (-1) and the chain "
+            f"has {ids.size - small.size} parts. Fewer parts (n_clusters) may "
+            f"fit the scene better.",
             UserWarning,
         )
-        labels = np.where(np.isin(labels, tiny), -1, labels)
+        labels = np.where(np.isin(labels, small), -1, labels)
     return labels
 
 
@@ -194,7 +199,7 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
                 f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
             )
         self.segmenter_ = self._make_segmenter()
-        labels = _drop_tiny_segments(np.asarray(self.segmenter_.fit(X).labels_))
+        labels = _drop_small_parts(np.asarray(self.segmenter_.fit(X).labels_))
         self.outlier_rejector_ = self._make_outlier_rejector()
         if self.outlier_rejector_ is None:
             dims_of = dict.fromkeys(np.unique(labels[labels >= 0]).tolist(), RIGID_DIM)
@@ -203,19 +208,15 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
             labels = np.asarray(self.outlier_rejector_.labels_)
             dims_of = dict(zip(self.outlier_rejector_.segments_.tolist(),
                                self.outlier_rejector_.dims_.tolist()))
-        self.labels_ = labels
+        self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
+        if self.segments_.size == 0:
+            raise ValueError(
+                "No part kept enough trajectories for a motion subspace; track "
+                "more points or ask for fewer parts (n_clusters)."
+            )
         sizes = np.array([np.count_nonzero(labels == s) for s in self.segments_])
         dims = np.array([dims_of[int(s)] for s in self.segments_])
-        too_small = sizes <= dims
-        if np.any(too_small):
-            k = int(np.argmax(too_small))
-            raise ValueError(
-                f"Part {self.segments_[k]} keeps {sizes[k]} trajectories, too few "
-                f"for its {dims[k]}-dimensional motion subspace (at least "
-                f"{dims[k] + 1} are needed). Use fewer parts (n_clusters) or "
-                f"track more points."
-            )
 
         centred, self.image_origin_ = center_image(X)
         self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)

@@ -64,7 +64,7 @@ def make_articulated(
     n_frames=60,
     noise=0.0,
     noise_units="pixels",
-    motion=0.8,
+    motion=2.0,
     non_rigid=None,
     n_key_shapes=2,
     outlier_fraction=0.0,
@@ -107,7 +107,7 @@ def make_articulated(
         ``"extent"`` reads ``noise`` as a fraction of the image extent,
         ``max(image_size)``: ``noise=0.01`` is 6.4 pixels on a 640 x 480
         image.
-    motion : float, default=0.8
+    motion : float, default=2.0
         Largest rotation of a part about its joint over the sequence, in
         radians (the root turns by half of it).
     non_rigid : sequence of str, default=None

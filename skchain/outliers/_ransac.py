@@ -6,6 +6,7 @@ import numpy as np
 from sklearn.base import BaseEstimator, _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.multiclass import type_of_target
 from sklearn.utils.validation import column_or_1d, validate_data
 
 from ..subspace import distances_to_subspaces
@@ -137,9 +138,11 @@ class SubspaceRANSAC(BaseEstimator):
         -------
         self : object
         """
-        X = validate_data(self, X, dtype=[np.float64, np.float32])
+        labels = _check_segment_labels(y, _num_rows(X))
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], ensure_min_samples=2, ensure_min_features=2
+        )
         X = X.astype(np.float64, copy=False)
-        labels = _check_segment_labels(y, X.shape[0])
         rng = check_random_state(self.random_state)
         self.segments_ = np.unique(labels[labels >= 0])
         self.labels_ = np.full(X.shape[0], -1)
@@ -258,12 +261,18 @@ def _trials_needed(inlier_ratio, dim, probability):
     return int(np.ceil(np.log(1.0 - probability) / np.log(1.0 - good)))
 
 
+def _num_rows(X):
+    return X.shape[0] if hasattr(X, "shape") else len(X)
+
+
 def _check_segment_labels(y, n_samples):
     if y is None:
         raise ValueError(
-            "SubspaceRANSAC needs the segment label of every trajectory as y, "
-            "for instance LocalSubspaceClustering(...).fit(X).labels_."
+            "SubspaceRANSAC requires y to be passed, but the target y is None: "
+            "give the segment label of every trajectory, for instance "
+            "LocalSubspaceClustering(...).fit(X).labels_."
         )
+    type_of_target(y, input_name="y", raise_unknown=True)
     labels = column_or_1d(y, warn=True)
     if labels.shape[0] != n_samples:
         raise ValueError(

@@ -78,5 +78,7 @@ def rank_from_singular_values(s, shape, *, method="lsa", kappa=1e-6, max_rank=No
         return int(np.argmin(cost)) + 1
     beta = min(shape) / max(shape)
     omega = 0.56 * beta**3 - 0.95 * beta**2 + 1.82 * beta + 1.43
-    rank = int(np.count_nonzero(s > omega * np.median(s)))
+    # Without noise the median is rounding error; never count those.
+    rounding = s[0] * max(shape) * np.finfo(float).eps
+    rank = int(np.count_nonzero(s > max(omega * np.median(s), rounding)))
     return int(np.clip(rank, 1, limit))

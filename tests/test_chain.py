@@ -1,0 +1,191 @@
+"""KinematicChainEstimator end to end on synthetic articulated scenes."""
+
+import pickle
+
+import networkx as nx
+import numpy as np
+import pytest
+from sklearn.base import BaseEstimator, ClusterMixin
+
+from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
+from skchain.datasets import make_articulated
+from skchain.metrics import match_labels, segmentation_error
+
+
+class GivenLabels(ClusterMixin, BaseEstimator):
+    """A 'segmenter' that returns fixed labels, to test the chain stage alone."""
+
+    def __init__(self, labels=None):
+        self.labels = labels
+
+    def fit(self, X, y=None):
+        self.labels_ = np.asarray(self.labels)
+        return self
+
+
+def _edges(model, scene):
+    """Estimated chain edges in the scene's part labels, with their types."""
+    inliers = scene.labels >= 0
+    to_true = match_labels(scene.labels[inliers], model.labels_[inliers])
+    return {
+        frozenset((to_true[a], to_true[b])): t
+        for chain in model.chains_
+        for a, b, t in chain.edges(data="type")
+    }
+
+
+def _true_edges(scene):
+    return {frozenset(e[:2]): e[2] for c in scene.chains for e in c.edges(data="type")}
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_noise_free_human_exact_chain_and_link_types(seed):
+    scene = make_articulated("human", random_state=seed)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    assert segmentation_error(scene.labels, model.labels_) == 0.0
+    assert len(model.chains_) == 1 and nx.is_tree(model.chains_[0])
+    assert _edges(model, scene) == _true_edges(scene)
+
+
+def _edge_set(edges):
+    return set(edges)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_noise_free_arm_exact_chain_and_link_types(seed):
+    scene = make_articulated("arm", random_state=seed)
+    model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
+    assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_low_noise_arm_chain():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
+    assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
+
+
+def test_fitted_attributes_and_tables():
+    scene = make_articulated("human", random_state=4)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    S = model.segments_.size
+    assert model.proximity_.shape == model.second_proximity_.shape == (S, S)
+    np.testing.assert_allclose(model.proximity_, model.proximity_.T)
+    assert np.all(model.second_proximity_ >= model.proximity_ - 1e-12)
+    assert model.graph_.number_of_edges() == S * (S - 1) // 2
+    for node, data in model.chains_[0].nodes(data=True):
+        assert data["n_trajectories"] == 20 and data["dim"] == 4
+    for a, b, edge in model.chains_[0].edges(data=True):
+        assert edge["angle"] < 1e-6 and edge["position"].shape == (60, 2)
+        assert set(edge) >= {"angle", "second_angle", "type", "axis_statistic", "position"}
+        assert ("axis_points" in edge) == (edge["type"] == "axis")
+    assert model.predict(scene.X).shape == (200,)
+    np.testing.assert_array_equal(model.predict(scene.X), model.labels_)
+
+
+def test_joint_positions_on_the_noise_free_human():
+    scene = make_articulated("human", random_state=5)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    to_est = {v: k for k, v in match_labels(scene.labels, model.labels_).items()}
+    errors = []
+    for (a, b), joint in scene.joints.items():
+        edge = model.chains_[0].edges[to_est[a], to_est[b]]
+        if edge["type"] == "joint":
+            err = np.linalg.norm(edge["position"] - joint, axis=1)
+        else:
+            # Distance of the true hinge point to the estimated axis line.
+            p, q = edge["axis_points"]
+            d = (q - p) / np.linalg.norm(q - p, axis=1, keepdims=True)
+            r = joint - p
+            err = np.abs(r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
+        errors.append(np.median(err))
+    assert np.median(errors) / scene.extent < 0.02
+    assert np.max(errors) / scene.extent < 0.01  # noise-free: essentially exact
+
+
+def test_two_objects_two_chains():
+    scene = make_articulated("arm", n_objects=2, noise=0.3, random_state=1)
+    labels = scene.labels
+    for threshold in ("auto", 0.1):
+        model = KinematicChainEstimator(
+            segmenter=GivenLabels(labels), threshold=threshold, random_state=0
+        ).fit(scene.X)
+        assert len(model.chains_) == 2
+        assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
+
+
+def test_tiny_threshold_leaves_single_parts():
+    scene = make_articulated("arm", noise=0.3, random_state=2)
+    model = KinematicChainEstimator(
+        segmenter=GivenLabels(scene.labels), threshold=1e-9
+    ).fit(scene.X)
+    assert len(model.chains_) == 5
+    assert all(c.number_of_nodes() == 1 for c in model.chains_)
+
+
+def test_outliers_marked_not_dropped():
+    scene = make_articulated("arm", noise=0.3, outlier_fraction=0.1, random_state=3)
+    y = np.where(scene.labels < 0, 0, scene.labels)
+    model = KinematicChainEstimator(segmenter=GivenLabels(y), random_state=0).fit(scene.X)
+    assert model.labels_.shape == scene.labels.shape
+    assert np.mean(model.labels_[scene.labels < 0] == -1) >= 0.9
+    assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
+
+
+def test_passthrough_and_custom_steps():
+    scene = make_articulated("arm", noise=0.3, random_state=4)
+    model = KinematicChainEstimator(
+        segmenter=LocalSubspaceClustering(5, rank="noise", random_state=0),
+        outlier_rejector="passthrough",
+    ).fit(scene.X)
+    assert model.outlier_rejector_ is None and np.all(model.labels_ >= 0)
+    assert _edges(model, scene) == _true_edges(scene)
+    model = KinematicChainEstimator(
+        n_clusters=5, outlier_rejector=SubspaceRANSAC(dim=4, random_state=1), random_state=0
+    ).fit(scene.X)
+    assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_non_rigid_head_links_to_the_body():
+    scene = make_articulated("human", non_rigid=["head"], noise=0.2, random_state=6)
+    model = KinematicChainEstimator(segmenter=GivenLabels(scene.labels)).fit(scene.X)
+    head, body = scene.part_names.index("head"), scene.part_names.index("body")
+    assert model.graph_.nodes[head]["dim"] == 7
+    assert model.chains_[0].has_edge(head, body)
+    assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_small_parts_become_outliers_with_a_warning():
+    scene = make_articulated("arm", random_state=7)
+    y = scene.labels.copy()
+    y[:3] = 7  # a 3-trajectory part cannot hold a 4-dimensional subspace
+    with pytest.warns(UserWarning, match=r"Part\(s\) \[7\]"):
+        model = KinematicChainEstimator(
+            segmenter=GivenLabels(y), outlier_rejector="passthrough"
+        ).fit(scene.X)
+    assert np.all(model.labels_[:3] == -1) and 7 not in model.segments_
+
+
+def test_pickle_round_trip():
+    scene = make_articulated("arm", random_state=8)
+    model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
+    again = pickle.loads(pickle.dumps(model))
+    np.testing.assert_array_equal(again.predict(scene.X), model.predict(scene.X))
+    assert set(again.chains_[0].edges) == set(model.chains_[0].edges)
+    for a, b, edge in model.chains_[0].edges(data=True):
+        np.testing.assert_array_equal(again.chains_[0].edges[a, b]["position"], edge["position"])
+
+
+@pytest.mark.parametrize(
+    "X, params, match",
+    [
+        (np.ones((20, 7)), {"n_clusters": 2}, "even number"),
+        (np.ones((20, 8)), {}, "n_clusters"),
+        (np.full((20, 8), np.nan), {"n_clusters": 2}, "NaN"),
+        (np.ones((20, 8)), {"n_clusters": 2, "threshold": -0.1}, "threshold"),
+        (np.ones((20, 8)), {"n_clusters": 2, "axis_cutoff": 0}, "axis_cutoff"),
+        (np.ones((20, 8)), {"n_clusters": 2, "outlier_rejector": "drop"}, "outlier_rejector"),
+    ],
+)
+def test_bad_input(X, params, match):
+    with pytest.raises(ValueError, match=match):
+        KinematicChainEstimator(**params).fit(X)

@@ -1,0 +1,98 @@
+"""SubspaceRANSAC: outliers marked, never dropped; dimensions; bad labels."""
+
+import numpy as np
+import pytest
+
+from skchain import SubspaceRANSAC
+from skchain.datasets import make_articulated
+
+
+@pytest.fixture
+def scene():
+    return make_articulated("arm", noise=0.5, outlier_fraction=0.1, random_state=0)
+
+
+def _segmentation_with_outliers_assigned(scene, seed=0):
+    # A segmentation puts outliers into some part: give each a random one.
+    rng = np.random.default_rng(seed)
+    y = scene.labels.copy()
+    out = y < 0
+    y[out] = rng.integers(0, 5, out.sum())
+    return y
+
+
+def test_outliers_are_found_and_rows_kept(scene):
+    y = _segmentation_with_outliers_assigned(scene)
+    ransac = SubspaceRANSAC(random_state=0).fit(scene.X, y)
+    out = scene.labels < 0
+    assert ransac.labels_.shape == y.shape
+    assert np.mean(ransac.labels_[out] == -1) >= 0.9
+    assert np.mean(ransac.labels_[~out] == scene.labels[~out]) >= 0.95
+    np.testing.assert_array_equal(ransac.inlier_mask_, ransac.labels_ >= 0)
+    np.testing.assert_array_equal(ransac.dims_, 4)
+    np.testing.assert_array_equal(ransac.segments_, np.arange(5))
+    for basis in ransac.subspaces_:
+        np.testing.assert_allclose(basis.T @ basis, np.eye(4), atol=1e-10)
+
+
+def test_minus_one_stays_minus_one(scene):
+    y = scene.labels.copy()
+    ransac = SubspaceRANSAC(random_state=0).fit(scene.X, y)
+    assert np.all(ransac.labels_[y < 0] == -1)
+    assert ransac.fit_predict(scene.X, y).shape == y.shape
+
+
+def test_clean_data_stops_early():
+    scene = make_articulated("arm", noise=0.2, random_state=1)
+    ransac = SubspaceRANSAC(random_state=0).fit(scene.X, scene.labels)
+    # All inliers: one batch of trials is enough for 99% confidence.
+    assert np.all(ransac.n_trials_ <= 64)
+    assert np.mean(ransac.inlier_mask_) >= 0.95
+
+
+def test_auto_dimension_finds_non_rigid_parts():
+    scene = make_articulated("human", non_rigid=["head"], n_key_shapes=2, noise=0.2, random_state=2)
+    ransac = SubspaceRANSAC(random_state=0).fit(scene.X, scene.labels)
+    head = scene.part_names.index("head")
+    dims = dict(zip(ransac.segments_, ransac.dims_))
+    assert dims[head] == 7
+    assert all(d == 4 for k, d in dims.items() if k != head)
+    assert SubspaceRANSAC(dim=4, random_state=0).fit(scene.X, scene.labels).dims_[head] == 4
+
+
+def test_fixed_threshold_and_reproducibility(scene):
+    y = _segmentation_with_outliers_assigned(scene)
+    loose = SubspaceRANSAC(residual_threshold=1e6, random_state=0).fit(scene.X, y)
+    assert loose.inlier_mask_.all()
+    np.testing.assert_array_equal(loose.residual_thresholds_, 1e6)
+    a = SubspaceRANSAC(random_state=3).fit(scene.X, y).labels_
+    b = SubspaceRANSAC(random_state=3).fit(scene.X, y).labels_
+    np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "y, match",
+    [
+        (None, "requires y"),
+        (np.zeros(5, dtype=int), "labels for"),
+        (np.full(110, 0.5), "integer segment labels"),
+        (np.full(110, -3), ">= 0, or -1"),
+    ],
+)
+def test_bad_labels(scene, y, match):
+    with pytest.raises(ValueError, match=match):
+        SubspaceRANSAC().fit(scene.X, y)
+
+
+def test_segment_too_small_for_its_subspace(scene):
+    y = scene.labels.copy()
+    y[:3] = 9  # a segment of 3 trajectories
+    with pytest.raises(ValueError, match="Segment 9 has 3 trajectories"):
+        SubspaceRANSAC(dim=4).fit(scene.X, y)
+
+
+def test_bad_parameters(scene):
+    with pytest.raises(ValueError, match="residual_threshold"):
+        SubspaceRANSAC(residual_threshold=-1.0).fit(scene.X, scene.labels)
+    with pytest.raises(ValueError, match="stop_probability"):
+        SubspaceRANSAC(stop_probability=2).fit(scene.X, scene.labels)
