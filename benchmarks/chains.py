@@ -21,22 +21,11 @@ import time
 import warnings
 
 import numpy as np
-from sklearn.base import BaseEstimator, ClusterMixin
 
 from skchain import KinematicChainEstimator
 from skchain.datasets import load_hopkins_sequence, make_articulated
 from skchain.metrics import match_labels, segmentation_error
-
-
-class GivenLabels(ClusterMixin, BaseEstimator):
-    """The true segmentation as a 'segmenter', to measure the chain stage alone."""
-
-    def __init__(self, labels=None):
-        self.labels = labels
-
-    def fit(self, X, y=None):
-        self.labels_ = np.asarray(self.labels)
-        return self
+from skchain.utils._testing import GivenLabels
 
 
 def chain_scores(model, scene):

@@ -5,22 +5,11 @@ import pickle
 import networkx as nx
 import numpy as np
 import pytest
-from sklearn.base import BaseEstimator, ClusterMixin
 
 from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
 from skchain.datasets import make_articulated
 from skchain.metrics import match_labels, segmentation_error
-
-
-class GivenLabels(ClusterMixin, BaseEstimator):
-    """A 'segmenter' that returns fixed labels, to test the chain stage alone."""
-
-    def __init__(self, labels=None):
-        self.labels = labels
-
-    def fit(self, X, y=None):
-        self.labels_ = np.asarray(self.labels)
-        return self
+from skchain.utils._testing import GivenLabels
 
 
 def _edges(model, scene):
