@@ -3,47 +3,51 @@
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
 from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
+from skchain.cluster import ArticulatedMotionClustering
+
+# The chain estimator and the articulated segmenter read X as trajectories,
+# an (x, y) pair per frame, and reject an odd number of columns with a
+# ValueError by design. These checks feed data with 1, 3 or 5 columns; what
+# they test (pickling, dtypes, NaN, subset invariance...) is tested on
+# trajectories in test_chain.py and test_articulated_clustering.py instead.
+_ODD_COLUMNS = {
+    name: "needs an even number of columns (x, y per frame); the check uses an odd one"
+    for name in (
+        "check_fit_score_takes_y",
+        "check_dont_overwrite_parameters",
+        "check_estimators_dtypes",
+        "check_pipeline_consistency",
+        "check_estimators_nan_inf",
+        "check_estimators_pickle",
+        "check_f_contiguous_array_estimator",
+        "check_methods_sample_order_invariance",
+        "check_methods_subset_invariance",
+        "check_fit2d_1feature",
+        "check_dict_unchanged",
+        "check_fit2d_predict1d",
+    )
+}
+# Gaussian blobs in 2 columns are one frame of static points: there is no
+# motion to segment, so the label agreement the check asks for is undefined.
+_NO_MOTION = {"check_clustering": "2-column blobs are a single frame with no motion"}
 
 # Checks that cannot apply, with the reason. Keep this list short and honest.
 EXPECTED_FAILED_CHECKS = {
     "LocalSubspaceClustering": {},
     "SubspaceRANSAC": {},
-    # The chain estimator reads X as trajectories, an (x, y) pair per frame,
-    # and rejects an odd number of columns with a ValueError by design. These
-    # checks feed data with 1, 3 or 5 columns:
-    "KinematicChainEstimator": {
-        name: "needs an even number of columns (x, y per frame); the check uses an odd one"
-        for name in (
-            "check_fit_score_takes_y",
-            "check_dont_overwrite_parameters",
-            "check_estimators_dtypes",
-            "check_pipeline_consistency",
-            "check_estimators_nan_inf",
-            "check_estimators_pickle",
-            "check_f_contiguous_array_estimator",
-            "check_methods_sample_order_invariance",
-            "check_methods_subset_invariance",
-            "check_fit2d_1feature",
-            "check_dict_unchanged",
-            "check_fit2d_predict1d",
-        )
-    }
-    | {
-        # Gaussian blobs in 2 columns are one frame of static points: no
-        # motion to segment, so the label agreement the check asks for is
-        # not defined for a chain estimator.
-        "check_clustering": "2-column blobs are a single frame with no motion",
-    },
+    "KinematicChainEstimator": _ODD_COLUMNS | _NO_MOTION,
+    "ArticulatedMotionClustering": _ODD_COLUMNS | _NO_MOTION,
 }
 
 
 def _expected_failed_checks(estimator):
-    return EXPECTED_FAILED_CHECKS.get(type(estimator).__name__, {})
+    return EXPECTED_FAILED_CHECKS[type(estimator).__name__]
 
 
 @parametrize_with_checks(
     [
         LocalSubspaceClustering(random_state=0),
+        ArticulatedMotionClustering(random_state=0),
         SubspaceRANSAC(random_state=0),
         KinematicChainEstimator(n_clusters=2, random_state=0),
     ],

@@ -8,7 +8,7 @@ from sklearn.base import BaseEstimator, ClusterMixin, _fit_context, clone
 from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from ..cluster import LocalSubspaceClustering
+from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
 from ..outliers._ransac import RIGID_DIM
 from ..subspace import distances_to_subspaces
@@ -66,10 +66,11 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         ``segmenter`` is given.
     segmenter : estimator or None, default=None
         A clusterer with ``fit`` and ``labels_``; cloned. ``None`` uses
-        ``LocalSubspaceClustering(n_clusters, rank="noise",
-        random_state=random_state)``: the rank is estimated, since linked
-        parts' subspaces intersect and their sum has fewer than 4 dimensions
-        per part.
+        :class:`~skchain.cluster.ArticulatedMotionClustering` ``(n_clusters,
+        random_state=random_state)``, built for linked parts; the paper's
+        segmentation is ``LocalSubspaceClustering(n_clusters, rank="noise")``
+        (the rank is estimated: linked parts' subspaces intersect, so their
+        sum has fewer than 4 dimensions per part).
     outlier_rejector : estimator, "passthrough" or None, default=None
         An estimator with ``fit(X, labels)`` and ``labels_`` (-1 for
         outliers); cloned. ``None`` uses
@@ -249,11 +250,7 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
                     "Pass the number of parts as n_clusters, or a segmenter "
                     "configured with it."
                 )
-            # Linked parts' subspaces intersect, so their sum has fewer than
-            # 4 dimensions per part: the projection's rank is estimated.
-            return LocalSubspaceClustering(
-                self.n_clusters, rank="noise", random_state=self.random_state
-            )
+            return ArticulatedMotionClustering(self.n_clusters, random_state=self.random_state)
         return clone(self.segmenter)
 
     def _make_outlier_rejector(self):

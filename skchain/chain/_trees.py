@@ -8,6 +8,10 @@ import numpy as np
 # sit at the noise floor, unrelated parts far above it.
 AUTO_SPLIT_RATIO = 3.0
 
+# Angles below this are rounding errors (noise-free data), never a reason to
+# split: no physical pair of distinct motions is that close.
+MIN_SPLIT_ANGLE = 1e-6
+
 
 def proximity_graph(first, second, segments, sizes, dims):
     """The complete graph of parts, each edge weighted by its minimum angle."""
@@ -31,7 +35,7 @@ def split_threshold(graph, threshold):
     angles = np.array([a for _, _, a in tree.edges(data="angle")])
     if angles.size == 0:
         return np.inf
-    return AUTO_SPLIT_RATIO * float(np.median(angles))
+    return max(AUTO_SPLIT_RATIO * float(np.median(angles)), MIN_SPLIT_ANGLE)
 
 
 def grow_chains(graph, threshold):

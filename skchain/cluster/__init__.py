@@ -1,5 +1,6 @@
 """Segmentation of trajectories into motions."""
 
+from ._articulated import ArticulatedMotionClustering
 from ._local_subspace import LocalSubspaceClustering
 
-__all__ = ["LocalSubspaceClustering"]
+__all__ = ["ArticulatedMotionClustering", "LocalSubspaceClustering"]

@@ -1,6 +1,5 @@
 """Motion segmentation by Local Subspace Affinity (LSA)."""
 
-from contextlib import nullcontext
 from numbers import Integral, Real
 
 import numpy as np
@@ -8,41 +7,12 @@ from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
 from sklearn.neighbors import NearestNeighbors
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
-from threadpoolctl import threadpool_limits
 
 from ..subspace import subspace_affinity
 from ..subspace._rank import rank_from_singular_values
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
-from ._spectral import ASSIGN_LABELS, assign_labels, spectral_embedding
-
-
-# Below this many rows the linear algebra of a fit is many small products
-# and decompositions, for which starting BLAS and OpenMP threads costs more
-# than it saves (measured 3-4x slower with 2 threads on a busy 2-core box).
-_SERIAL_BELOW = 2_000
-
-
-def _keep_strongest(affinity, n_keep):
-    """Zero all but each row's ``n_keep`` strongest affinities (and itself).
-
-    Kept if either row keeps it, so the result stays symmetric. Weak
-    affinities between segments add up over many pairs and blur the
-    spectral embedding; dropping them sharpens it.
-    """
-    n = affinity.shape[0]
-    if n_keep is None or n_keep >= n - 1:
-        return affinity
-    strongest = np.argpartition(-affinity, n_keep, axis=1)[:, : n_keep + 1]
-    mask = np.zeros(affinity.shape, dtype=bool)
-    np.put_along_axis(mask, strongest, True, axis=1)
-    mask |= mask.T
-    return np.where(mask, affinity, 0.0)
-
-
-def _serial_if_small(n_samples):
-    if n_samples < _SERIAL_BELOW:
-        return threadpool_limits(limits=1)
-    return nullcontext()
+from ..utils._threads import serial_if_small
+from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
 
 class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
@@ -272,11 +242,11 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
                 f"n_clusters={self.n_clusters} exceeds the number of samples "
                 f"({n_samples}); lower n_clusters or pass more trajectories."
             )
-        with _serial_if_small(n_samples):
+        with serial_if_small(n_samples):
             sphere = self._sphere_embedding(X)
             local_bases = self._local_subspaces(sphere)
             affinity = subspace_affinity(local_bases) ** self.gamma
-            self.affinity_matrix_ = _keep_strongest(affinity, self.affinity_neighbors)
+            self.affinity_matrix_ = keep_strongest(affinity, self.affinity_neighbors)
             embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters)
             labels = assign_labels(
                 embedding,

@@ -69,3 +69,20 @@ def _cluster_qr(embedding, n_clusters):
     u, _, vt = svd(embedding[pivots[:n_clusters]].T)
     rotated = np.abs(embedding @ (u @ vt))
     return rotated.argmax(axis=1)
+
+
+def keep_strongest(affinity, n_keep):
+    """Zero all but each row's ``n_keep`` strongest affinities (and itself).
+
+    Kept if either row keeps it, so the result stays symmetric. Weak
+    affinities between segments add up over many pairs and blur the
+    spectral embedding; dropping them sharpens it.
+    """
+    n = affinity.shape[0]
+    if n_keep is None or n_keep >= n - 1:
+        return affinity
+    strongest = np.argpartition(-affinity, n_keep, axis=1)[:, : n_keep + 1]
+    mask = np.zeros(affinity.shape, dtype=bool)
+    np.put_along_axis(mask, strongest, True, axis=1)
+    mask |= mask.T
+    return np.where(mask, affinity, 0.0)

@@ -20,6 +20,9 @@ RIGID_DIM = 4
 # median keeps them all while rejecting trajectories that belong elsewhere.
 _THRESHOLD_PER_MEDIAN = 2.5
 
+# Relative size of rounding errors in a residual, as a floor on thresholds.
+_ROUNDING = 1e-9
+
 # Trials are drawn and scored this many at a time, in one batched product.
 _BATCH = 64
 
@@ -204,6 +207,7 @@ class SubspaceRANSAC(BaseEstimator):
     def _ransac(self, rows, dim, rng):
         """Best subspace of ``dim`` dimensions over minimal samples of ``rows``."""
         m = rows.shape[0]
+        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", rows, rows))))
         best_score, best_basis = np.inf, None
         needed, n_trials = self.max_trials, 0
         while n_trials < min(needed, self.max_trials):
@@ -224,26 +228,28 @@ class SubspaceRANSAC(BaseEstimator):
                 best_score, best_basis = scores[k], bases[k]
                 best_residuals = residuals[k]
             n_trials += batch
-            threshold = self._threshold(best_residuals)
+            threshold = self._threshold(best_residuals, scale)
             inlier_ratio = np.count_nonzero(best_residuals <= threshold) / m
             needed = _trials_needed(inlier_ratio, dim, self.stop_probability)
         # Refit on the winner's inliers by least squares.
-        threshold = self._threshold(best_residuals)
+        threshold = self._threshold(best_residuals, scale)
         inliers = best_residuals <= threshold
         if np.count_nonzero(inliers) >= dim:
             _, _, vt = np.linalg.svd(rows[inliers], full_matrices=False)
             basis = vt[:dim].T
             residuals = distances_to_subspaces(rows, [basis])[:, 0]
-            threshold = self._threshold(residuals)
+            threshold = self._threshold(residuals, scale)
             inliers = residuals <= threshold
         else:
             basis = best_basis
         return basis, inliers, threshold, n_trials
 
-    def _threshold(self, residuals):
+    def _threshold(self, residuals, scale):
         if self.residual_threshold is not None:
             return float(self.residual_threshold)
-        return float(_THRESHOLD_PER_MEDIAN * np.median(residuals))
+        # Noise-free data: residuals are rounding errors, and so would be a
+        # threshold drawn from them alone.
+        return float(max(_THRESHOLD_PER_MEDIAN * np.median(residuals), _ROUNDING * scale))
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

@@ -1,0 +1,337 @@
+"""Segmentation of linked parts: residual affinity of local motion models in the image."""
+
+from numbers import Integral
+
+import numpy as np
+from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
+from sklearn.utils._param_validation import Interval
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from ..subspace import distances_to_subspaces
+from ..utils._threads import serial_if_small
+from ._spectral import assign_labels, keep_strongest, spectral_embedding
+
+# (neighbours, affinity scale) of the ensemble members; the labelling with
+# the smallest total residual wins.
+DEFAULT_NEIGHBORHOODS = ((10, 3.0), (12, 3.0), (15, 3.0), (15, 2.0), (20, 3.0))
+
+# Relative residual below which a fit is exact up to rounding.
+_ROUNDING_RESIDUAL = 1e-9
+
+
+def mean_image_distances(X):
+    """Mean image distance between every pair of trajectories, over the frames."""
+    points = X.reshape(X.shape[0], -1, 2)
+    distances = np.zeros((X.shape[0], X.shape[0]))
+    # Frame by frame keeps the memory at n^2 instead of n^2 * n_frames.
+    for frame in range(points.shape[1]):
+        diff = points[:, None, frame] - points[None, :, frame]
+        distances += np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+    return distances / points.shape[1]
+
+
+def residual_affinity(X, image_distances, n_neighbors, dim, scale):
+    """Affinity from how well each trajectory fits the other's local motion model.
+
+    Every trajectory gets a ``dim``-dimensional subspace fitted to it and its
+    ``n_neighbors`` nearest trajectories *in the image*; ``r[i, j]`` is the
+    distance of trajectory ``j`` to the model of ``i``. The affinity is
+    ``exp(-(r[i, j]**2 + r[j, i]**2) / (2 * scale**2 * sigma**2))`` with
+    ``sigma**2`` the median squared residual of trajectories to their own
+    neighbourhoods' models: an inlier scale measured on the data.
+    """
+    order = np.argsort(image_distances, axis=1, kind="stable")
+    hoods = X[order[:, : n_neighbors + 1]]
+    _, _, vt = np.linalg.svd(hoods, full_matrices=False)
+    bases = vt[:, :dim]  # (n, dim, n_features)
+    coords = np.einsum("idf,jf->ijd", bases, X)
+    sq_norms = np.einsum("ij,ij->i", X, X)
+    r2 = np.maximum(sq_norms[None, :] - np.einsum("ijd,ijd->ij", coords, coords), 0.0)
+    own = np.take_along_axis(r2, order[:, 1 : n_neighbors + 1], axis=1)
+    # Noise-free data leave rounding errors as residuals; measured against
+    # those, every genuine fit would look like an outlier.
+    rounding = _ROUNDING_RESIDUAL**2 * float(np.mean(sq_norms))
+    sigma2 = max(float(np.median(own)), rounding)
+    affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
+    np.fill_diagonal(affinity, 1.0)
+    return affinity
+
+
+def _leave_one_out_residuals(rows, dim):
+    """Distance of each row to the subspace fitted to all the other rows.
+
+    A wrong member otherwise hides: a least-squares fit turns one of its
+    directions towards it, and its plain residual is small.
+    """
+    m = rows.shape[0]
+    others = np.array([np.delete(np.arange(m), i) for i in range(m)])
+    _, _, vt = np.linalg.svd(rows[others], full_matrices=False)
+    coef = np.einsum("tdf,tf->td", vt[:, :dim], rows)
+    return np.sqrt(np.maximum(np.einsum("ij,ij->i", rows, rows) - np.einsum("ij,ij->i", coef, coef), 0.0))
+
+
+def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False):
+    """Alternate fitting one linear subspace per segment and reassigning rows.
+
+    Returns the labels and the number of rounds run.
+    """
+    labels = labels.copy()
+    for n_iter in range(1, max_iter + 1):
+        distances = np.full((X.shape[0], n_clusters), np.inf)
+        for k in range(n_clusters):
+            members = np.flatnonzero(labels == k)
+            if members.size <= dim + 1:
+                continue
+            basis = np.linalg.svd(X[members], full_matrices=False)[2][:dim].T
+            distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
+            if leave_one_out:
+                distances[members, k] = _leave_one_out_residuals(X[members], dim)
+        new = distances.argmin(axis=1)
+        new = _reseed_starved(X, new, distances, n_clusters, dim)
+        if np.array_equal(new, labels):
+            break
+        labels = new
+    return labels, n_iter
+
+
+def _reseed_starved(X, labels, distances, n_clusters, dim):
+    """Give a segment too small for its subspace the worst fits of the worst segment.
+
+    As in k-means with an empty cluster: the segment with the largest total
+    residual most likely holds two parts, and its worst-fitting rows belong
+    to the one its subspace does not explain.
+    """
+    rows = np.arange(X.shape[0])
+    for k in range(n_clusters):
+        counts = np.bincount(labels, minlength=n_clusters)
+        if counts[k] > dim + 1:
+            continue
+        own = np.where(np.isfinite(distances[rows, labels]), distances[rows, labels], 0.0)
+        cost = np.bincount(labels, weights=own**2, minlength=n_clusters)
+        cost[counts <= 2 * (dim + 2)] = -np.inf  # donors must stay large enough
+        donor = int(np.argmax(cost))
+        if not np.isfinite(cost[donor]):
+            break
+        members = np.flatnonzero(labels == donor)
+        worst = members[np.argsort(own[members])[-(dim + 2):]]
+        labels = labels.copy()
+        labels[worst] = k
+    return labels
+
+
+def total_residual(X, labels, n_clusters, dim):
+    """Sum of squared distances of the rows to their segment's fitted subspace."""
+    total = 0.0
+    for k in range(n_clusters):
+        rows = X[labels == k]
+        if rows.shape[0] > dim:
+            s = np.linalg.svd(rows, compute_uv=False)
+            total += float(np.sum(s[dim:] ** 2))
+    return total
+
+
+class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
+    """Segment trajectories into the rigid parts of articulated objects.
+
+    Linked parts' motion subspaces intersect, so the angle neighbours of
+    Local Subspace Affinity mix parts near the intersections and the
+    segmentation degrades quickly with noise. This segmenter uses two facts
+    of articulated scenes instead: the points of a rigid part are close in
+    the image, and a part's trajectories fit one 4-dimensional subspace.
+
+    1. Fit a ``subspace_dim``-dimensional subspace to every trajectory and
+       its nearest trajectories in the image (mean distance over frames).
+    2. Affinity of two trajectories: how well each fits the other's model,
+       ``exp(-(r_ij**2 + r_ji**2) / (2 * scale**2 * sigma**2))`` with
+       ``sigma**2`` the median squared residual within neighbourhoods;
+       each row keeps its ``affinity_neighbors`` strongest values.
+    3. Spectral clustering, then k-subspaces, then k-subspaces measuring
+       each row's distance to its own segment without it (leave-one-out).
+    4. Repeat for every (neighbours, scale) pair in ``neighborhoods`` and
+       keep the labelling with the smallest total residual.
+
+    On the synthetic 10-part human it misclassifies about 4% of the
+    trajectories at 1% image-extent noise, where
+    :class:`LocalSubspaceClustering` misclassifies about 22%; on
+    independent motions (Hopkins 155) prefer
+    :class:`LocalSubspaceClustering`. It assumes complete trajectories of
+    rigid parts (a non-rigid part spans more than ``subspace_dim``).
+
+    Read more in the :ref:`User Guide <segmentation>`.
+
+    Parameters
+    ----------
+    n_clusters : int, default=2
+        Number of parts.
+    neighborhoods : sequence of (int, float) pairs, \
+            default=((10, 3.0), (12, 3.0), (15, 3.0), (15, 2.0), (20, 3.0))
+        The ensemble: image neighbours of each local model and affinity
+        scale (in units of the inlier residual ``sigma``).
+    subspace_dim : int, default=4
+        Dimension of the local models and of each part's subspace: 4 for a
+        rigid part under an affine camera.
+    affinity_neighbors : int or None, default=25
+        Affinities kept per row (symmetrised); None keeps all.
+    n_init : int, default=10
+        Restarts of k-means on the spectral embedding.
+    max_iter : int, default=30
+        Rounds of each k-subspaces stage.
+    random_state : int, RandomState instance or None, default=None
+        Seeds k-means.
+
+    Attributes
+    ----------
+    labels_ : ndarray of shape (n_samples,)
+    affinity_matrix_ : ndarray of shape (n_samples, n_samples)
+        The affinity of the winning ensemble member.
+    neighborhood_ : tuple
+        The winning (neighbours, scale) pair.
+    residual_ : float
+        Its total squared residual.
+    n_iter_ : int
+        Its rounds of k-subspaces (both stages).
+    subspaces_ : list of ndarray of shape (n_features, subspace_dim)
+        Orthonormal basis of each part's subspace.
+    n_features_in_ : int
+
+    Examples
+    --------
+    >>> from skchain.cluster import ArticulatedMotionClustering
+    >>> from skchain.datasets import make_articulated
+    >>> from skchain.metrics import segmentation_error
+    >>> scene = make_articulated("arm", noise=1.0, random_state=0)
+    >>> model = ArticulatedMotionClustering(n_clusters=5, random_state=0).fit(scene.X)
+    >>> float(segmentation_error(scene.labels, model.labels_))
+    0.0
+    """
+
+    _parameter_constraints: dict = {
+        "n_clusters": [Interval(Integral, 1, None, closed="left")],
+        "neighborhoods": ["array-like"],
+        "subspace_dim": [Interval(Integral, 1, None, closed="left")],
+        "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
+        "n_init": [Interval(Integral, 1, None, closed="left")],
+        "max_iter": [Interval(Integral, 1, None, closed="left")],
+        "random_state": ["random_state"],
+    }
+
+    def __init__(
+        self,
+        n_clusters=2,
+        *,
+        neighborhoods=DEFAULT_NEIGHBORHOODS,
+        subspace_dim=4,
+        affinity_neighbors=25,
+        n_init=10,
+        max_iter=30,
+        random_state=None,
+    ):
+        self.n_clusters = n_clusters
+        self.neighborhoods = neighborhoods
+        self.subspace_dim = subspace_dim
+        self.affinity_neighbors = affinity_neighbors
+        self.n_init = n_init
+        self.max_iter = max_iter
+        self.random_state = random_state
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y=None):
+        """Segment the trajectories.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_trajectories, 2 * n_frames)
+            Rows ``x_1, y_1, x_2, y_2, ...``.
+        y : Ignored
+
+        Returns
+        -------
+        self : object
+        """
+        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+        X = X.astype(np.float64, copy=False)
+        n_samples = X.shape[0]
+        if X.shape[1] % 2:
+            raise ValueError(
+                f"X has {X.shape[1]} columns; image distances need an x and a y "
+                f"per frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
+            )
+        if self.n_clusters > n_samples:
+            raise ValueError(
+                f"n_clusters={self.n_clusters} exceeds the number of samples "
+                f"({n_samples}); lower n_clusters or pass more trajectories."
+            )
+        neighborhoods = _check_neighborhoods(self.neighborhoods)
+        dim = min(self.subspace_dim, X.shape[1])
+        with serial_if_small(n_samples):
+            image_distances = mean_image_distances(X)
+            best = None
+            for n_neighbors, scale in neighborhoods:
+                n_neighbors = min(n_neighbors, n_samples - 1)
+                affinity = keep_strongest(
+                    residual_affinity(X, image_distances, n_neighbors, dim, scale),
+                    self.affinity_neighbors,
+                )
+                labels = assign_labels(
+                    spectral_embedding(affinity, self.n_clusters),
+                    self.n_clusters,
+                    n_init=self.n_init,
+                    random_state=self.random_state,
+                )
+                labels, plain_iter = k_subspaces(
+                    X, labels, self.n_clusters, dim, max_iter=self.max_iter
+                )
+                labels, loo_iter = k_subspaces(
+                    X, labels, self.n_clusters, dim, max_iter=self.max_iter, leave_one_out=True
+                )
+                cost = total_residual(X, labels, self.n_clusters, dim)
+                if best is None or cost < best[0]:
+                    best = (cost, labels, affinity, (n_neighbors, scale), plain_iter + loo_iter)
+        (self.residual_, self.labels_, self.affinity_matrix_, self.neighborhood_,
+         self.n_iter_) = best
+        self.subspaces_ = [
+            np.linalg.svd(X[self.labels_ == k], full_matrices=False)[2][:dim].T
+            if np.any(self.labels_ == k) else np.zeros((X.shape[1], 0))
+            for k in range(self.n_clusters)
+        ]
+        return self
+
+    def subspace_distances(self, X):
+        """Distance of each row of ``X`` to each part's subspace.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_trajectories, 2 * n_frames)
+
+        Returns
+        -------
+        distances : ndarray of shape (n_trajectories, n_clusters)
+        """
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        return distances_to_subspaces(X.astype(np.float64, copy=False), self.subspaces_)
+
+    def predict(self, X):
+        """Part of each trajectory by nearest subspace.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_trajectories, 2 * n_frames)
+
+        Returns
+        -------
+        labels : ndarray of shape (n_trajectories,)
+        """
+        return self.subspace_distances(X).argmin(axis=1)
+
+
+def _check_neighborhoods(neighborhoods):
+    pairs = [tuple(p) for p in neighborhoods]
+    if not pairs or any(
+        len(p) != 2 or int(p[0]) != p[0] or p[0] < 1 or not p[1] > 0 for p in pairs
+    ):
+        raise ValueError(
+            f"neighborhoods must be a non-empty sequence of (n_neighbors >= 1, "
+            f"scale > 0) pairs, got {neighborhoods!r}."
+        )
+    return [(int(k), float(s)) for k, s in pairs]

@@ -1,0 +1,58 @@
+"""ArticulatedMotionClustering on linked parts."""
+
+import numpy as np
+import pytest
+
+from skchain.cluster import ArticulatedMotionClustering
+from skchain.cluster._articulated import k_subspaces, mean_image_distances
+from skchain.datasets import make_articulated
+from skchain.metrics import segmentation_error
+
+
+@pytest.mark.parametrize("noise", [0.0, 1.0])
+def test_human_parts_are_recovered(noise):
+    scene = make_articulated("human", noise=noise, random_state=1)
+    model = ArticulatedMotionClustering(10, random_state=0).fit(scene.X)
+    assert segmentation_error(scene.labels, model.labels_) <= 0.01
+    assert model.affinity_matrix_.shape == (200, 200)
+    assert model.neighborhood_ in [(10, 3.0), (12, 3.0), (15, 3.0), (15, 2.0), (20, 3.0)]
+    assert len(model.subspaces_) == 10 and all(b.shape == (120, 4) for b in model.subspaces_)
+    np.testing.assert_array_equal(model.predict(scene.X), model.labels_)
+    assert model.subspace_distances(scene.X).shape == (200, 10)
+
+
+def test_ensemble_keeps_the_smallest_residual():
+    scene = make_articulated("arm", noise=2.0, random_state=2)
+    full = ArticulatedMotionClustering(5, random_state=0).fit(scene.X)
+    for pair in full.neighborhoods:
+        single = ArticulatedMotionClustering(5, neighborhoods=[pair], random_state=0).fit(scene.X)
+        assert full.residual_ <= single.residual_ + 1e-9
+
+
+def test_mean_image_distances():
+    X = np.array([[0.0, 0.0, 0.0, 0.0], [3.0, 4.0, 6.0, 8.0]])
+    np.testing.assert_allclose(mean_image_distances(X), [[0, 7.5], [7.5, 0]])
+
+
+def test_k_subspaces_reseeds_a_starved_segment():
+    scene = make_articulated("arm", random_state=3)
+    merged = np.where(scene.labels == 4, 3, scene.labels)  # parts 3 and 4 merged
+    fixed, _ = k_subspaces(scene.X, merged, 5, 4)
+    assert np.bincount(fixed).min() > 5  # the starved segment came back
+    fixed, _ = k_subspaces(scene.X, fixed, 5, 4, leave_one_out=True)
+    assert segmentation_error(scene.labels, fixed) < segmentation_error(scene.labels, merged) / 2
+
+
+@pytest.mark.parametrize(
+    "X, params, match",
+    [
+        (np.ones((10, 5)), {}, "even number"),
+        (np.ones((3, 4)), {"n_clusters": 5}, "exceeds the number of samples"),
+        (np.ones((10, 4)), {"neighborhoods": [(0, 3.0)]}, "neighborhoods"),
+        (np.ones((10, 4)), {"neighborhoods": []}, "neighborhoods"),
+        (np.full((10, 4), np.nan), {}, "NaN"),
+    ],
+)
+def test_bad_input(X, params, match):
+    with pytest.raises(ValueError, match=match):
+        ArticulatedMotionClustering(**params).fit(X)
