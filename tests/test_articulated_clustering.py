@@ -13,12 +13,27 @@ from skchain.metrics import segmentation_error
 def test_human_parts_are_recovered(noise):
     scene = make_articulated("human", noise=noise, random_state=1)
     model = ArticulatedMotionClustering(10, random_state=0).fit(scene.X)
-    assert segmentation_error(scene.labels, model.labels_) <= 0.01
-    assert model.affinity_matrix_.shape == (200, 200)
+    kept = model.labels_ >= 0
+    # A few tracks near joints may fail the outlier test; the rest is exact.
+    assert np.mean(kept) >= 0.98
+    assert segmentation_error(scene.labels[kept], model.labels_[kept]) == 0.0
+    assert model.affinity_matrix_.shape == (kept.sum(),) * 2
     assert model.neighborhood_ in [(10, 3.0), (12, 3.0), (15, 3.0), (15, 2.0), (20, 3.0)]
     assert len(model.subspaces_) == 10 and all(b.shape == (120, 4) for b in model.subspaces_)
-    np.testing.assert_array_equal(model.predict(scene.X), model.labels_)
+    np.testing.assert_array_equal(model.predict(scene.X)[kept], model.labels_[kept])
     assert model.subspace_distances(scene.X).shape == (200, 10)
+
+
+@pytest.mark.parametrize("noise", [0.5, 6.4])
+def test_outlier_tracks_get_minus_one(noise):
+    scene = make_articulated("human", noise=noise, outlier_fraction=0.1, random_state=2)
+    model = ArticulatedMotionClustering(10, random_state=0).fit(scene.X)
+    out = scene.labels < 0
+    assert np.mean(model.labels_[out] == -1) >= 0.95
+    assert np.mean(model.labels_[~out] == -1) <= 0.02
+    assert np.median(model.outlier_scores_[~out]) == pytest.approx(1.0, abs=0.1)
+    everyone = ArticulatedMotionClustering(10, outlier_threshold=None, random_state=0).fit(scene.X)
+    assert np.all(everyone.labels_ >= 0)
 
 
 def test_ensemble_keeps_the_smallest_residual():

@@ -1,6 +1,6 @@
 """Segmentation of linked parts: residual affinity of local motion models in the image."""
 
-from numbers import Integral
+from numbers import Integral, Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
@@ -9,6 +9,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces
 from ..utils._threads import serial_if_small
+from ._refinement import MAD_TO_SIGMA
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
 # (neighbours, affinity scale) of the ensemble members; the labelling with
@@ -55,6 +56,24 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
     affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
     np.fill_diagonal(affinity, 1.0)
     return affinity
+
+
+def outlier_scores(X, image_distances, n_neighbors, dim):
+    """How badly each trajectory fits the motion of its image neighbours.
+
+    The residual of a trajectory to the subspace fitted to its
+    ``n_neighbors`` nearest trajectories in the image, *without* itself,
+    divided by the median of these residuals. A tracked point of a rigid
+    part moves like its neighbours (about 1); a track that drifts or jumps
+    between surfaces does not.
+    """
+    order = np.argsort(image_distances, axis=1, kind="stable")
+    # Column 0 is the trajectory itself (distance 0), left out of its model.
+    _, _, vt = np.linalg.svd(X[order[:, 1 : n_neighbors + 1]], full_matrices=False)
+    coef = np.einsum("idf,if->id", vt[:, :dim], X)
+    residuals = np.sqrt(np.maximum(np.einsum("ij,ij->i", X, X) - np.einsum("ij,ij->i", coef, coef), 0.0))
+    median = np.median(residuals)
+    return residuals / median if median > 0 else np.zeros_like(residuals)
 
 
 def _leave_one_out_residuals(rows, dim):
@@ -150,6 +169,10 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
     4. Repeat for every (neighbours, scale) pair in ``neighborhoods`` and
        keep the labelling with the smallest total residual.
 
+    Before all this, trajectories that do not move like their image
+    neighbours (``outlier_threshold``) get the label -1 and take no part in
+    the segmentation, as noise points do in HDBSCAN.
+
     On the synthetic 10-part human it misclassifies about 4% of the
     trajectories at 1% image-extent noise, where
     :class:`LocalSubspaceClustering` misclassifies about 22%; on
@@ -172,6 +195,13 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         rigid part under an affine camera.
     affinity_neighbors : int or None, default=25
         Affinities kept per row (symmetrised); None keeps all.
+    outlier_threshold : float or None, default=12.0
+        A trajectory is an outlier when its outlier score (its residual to
+        the subspace of its ``outlier_neighbors`` image neighbours, without
+        itself, over the median such residual) exceeds ``1 + outlier_threshold
+        * MAD``, the scores' robust spread. ``None`` keeps every trajectory.
+    outlier_neighbors : int, default=20
+        Image neighbours of the outlier test.
     n_init : int, default=10
         Restarts of k-means on the spectral embedding.
     max_iter : int, default=30
@@ -182,8 +212,11 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
     Attributes
     ----------
     labels_ : ndarray of shape (n_samples,)
-    affinity_matrix_ : ndarray of shape (n_samples, n_samples)
-        The affinity of the winning ensemble member.
+        Part of each trajectory, -1 for outliers.
+    outlier_scores_ : ndarray of shape (n_samples,)
+        The outlier score of each trajectory (about 1 for inliers).
+    affinity_matrix_ : ndarray of shape (n_inliers, n_inliers)
+        The affinity of the winning ensemble member, between inliers.
     neighborhood_ : tuple
         The winning (neighbours, scale) pair.
     residual_ : float
@@ -210,6 +243,8 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         "neighborhoods": ["array-like"],
         "subspace_dim": [Interval(Integral, 1, None, closed="left")],
         "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
+        "outlier_threshold": [Interval(Real, 0, None, closed="neither"), None],
+        "outlier_neighbors": [Interval(Integral, 1, None, closed="left")],
         "n_init": [Interval(Integral, 1, None, closed="left")],
         "max_iter": [Interval(Integral, 1, None, closed="left")],
         "random_state": ["random_state"],
@@ -222,6 +257,8 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         neighborhoods=DEFAULT_NEIGHBORHOODS,
         subspace_dim=4,
         affinity_neighbors=25,
+        outlier_threshold=12.0,
+        outlier_neighbors=20,
         n_init=10,
         max_iter=30,
         random_state=None,
@@ -230,6 +267,8 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         self.neighborhoods = neighborhoods
         self.subspace_dim = subspace_dim
         self.affinity_neighbors = affinity_neighbors
+        self.outlier_threshold = outlier_threshold
+        self.outlier_neighbors = outlier_neighbors
         self.n_init = n_init
         self.max_iter = max_iter
         self.random_state = random_state
@@ -264,12 +303,24 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         neighborhoods = _check_neighborhoods(self.neighborhoods)
         dim = min(self.subspace_dim, X.shape[1])
         with serial_if_small(n_samples):
-            image_distances = mean_image_distances(X)
+            all_distances = mean_image_distances(X)
+            self.outlier_scores_ = outlier_scores(
+                X, all_distances, min(self.outlier_neighbors, n_samples - 1), dim
+            )
+            inliers = self._inliers(self.outlier_scores_)
+            if np.count_nonzero(inliers) < self.n_clusters:
+                raise ValueError(
+                    f"Only {np.count_nonzero(inliers)} trajectories pass the outlier "
+                    f"test, fewer than n_clusters={self.n_clusters}; raise "
+                    f"outlier_threshold or set it to None."
+                )
+            X_in = X[inliers]
+            image_distances = all_distances[np.ix_(inliers, inliers)]
             best = None
             for n_neighbors, scale in neighborhoods:
-                n_neighbors = min(n_neighbors, n_samples - 1)
+                n_neighbors = min(n_neighbors, X_in.shape[0] - 1)
                 affinity = keep_strongest(
-                    residual_affinity(X, image_distances, n_neighbors, dim, scale),
+                    residual_affinity(X_in, image_distances, n_neighbors, dim, scale),
                     self.affinity_neighbors,
                 )
                 labels = assign_labels(
@@ -279,22 +330,29 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
                     random_state=self.random_state,
                 )
                 labels, plain_iter = k_subspaces(
-                    X, labels, self.n_clusters, dim, max_iter=self.max_iter
+                    X_in, labels, self.n_clusters, dim, max_iter=self.max_iter
                 )
                 labels, loo_iter = k_subspaces(
-                    X, labels, self.n_clusters, dim, max_iter=self.max_iter, leave_one_out=True
+                    X_in, labels, self.n_clusters, dim, max_iter=self.max_iter, leave_one_out=True
                 )
-                cost = total_residual(X, labels, self.n_clusters, dim)
+                cost = total_residual(X_in, labels, self.n_clusters, dim)
                 if best is None or cost < best[0]:
                     best = (cost, labels, affinity, (n_neighbors, scale), plain_iter + loo_iter)
-        (self.residual_, self.labels_, self.affinity_matrix_, self.neighborhood_,
-         self.n_iter_) = best
+        self.residual_, labels, self.affinity_matrix_, self.neighborhood_, self.n_iter_ = best
+        self.labels_ = np.full(n_samples, -1)
+        self.labels_[inliers] = labels
         self.subspaces_ = [
             np.linalg.svd(X[self.labels_ == k], full_matrices=False)[2][:dim].T
             if np.any(self.labels_ == k) else np.zeros((X.shape[1], 0))
             for k in range(self.n_clusters)
         ]
         return self
+
+    def _inliers(self, scores):
+        if self.outlier_threshold is None:
+            return np.ones(scores.shape, dtype=bool)
+        spread = MAD_TO_SIGMA * np.median(np.abs(scores - 1.0))
+        return scores <= 1.0 + self.outlier_threshold * spread
 
     def subspace_distances(self, X):
         """Distance of each row of ``X`` to each part's subspace.
