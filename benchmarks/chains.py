@@ -151,6 +151,7 @@ def main(argv=None):
     sweep("  1% extent, true segmentation", seeds, given=True, n_objects=2, noise=0.01, **extent)
     joint_position_error(seeds)
     outliers(seeds, noise=0.5)
+    outliers(seeds, noise=0.01, noise_units="extent")
     if args.data and os.path.isdir(os.path.join(args.data, "dancing")):
         dancing(os.path.join(args.data, "dancing"))
 

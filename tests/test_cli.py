@@ -1,24 +1,41 @@
 import numpy as np
 
 from skchain.__main__ import main
-from skchain.datasets import make_rigid_motions
+from skchain.datasets import make_articulated, make_rigid_motions
 
 
-def test_builtin_scene(capsys):
+def test_builtin_scene_prints_the_chain(capsys):
     assert main([]) == 0
     out = capsys.readouterr().out
-    assert "150 trajectories over 30 frames -> 3 motions" in out
-    assert "misclassification against the ground truth: 0.00 %" in out
+    assert "200 trajectories over 60 frames, 10 parts" in out
+    assert "1 chain(s) over 10 parts" in out
+    assert out.count(" - ") == 9  # nine links
+    # Parts are named after the true part they match: the body links to
+    # the head, both upper arms and both thighs.
+    body_links = [line for line in out.splitlines() if "(body)" in line and " - " in line]
+    assert len(body_links) == 5
+    for part in ("head", "ruarm", "luarm", "rthigh", "lthigh"):
+        assert any(f"({part})" in line for line in body_links)
+    assert "misclassification of the kept tracks against the ground truth: 0.00 %" in out
 
 
-def test_own_file_and_output(tmp_path, capsys):
+def test_own_file_segment_only_and_output(tmp_path, capsys):
     X, _ = make_rigid_motions(n_motions=2, random_state=0)
     np.save(tmp_path / "tracks.npy", X)
     np.savetxt(tmp_path / "tracks.csv", X, delimiter=",")
     for name in ("tracks.npy", "tracks.csv"):
-        assert main([str(tmp_path / name), "-k", "2", "-o", str(tmp_path / "labels.txt")]) == 0
+        args = [str(tmp_path / name), "-k", "2", "--segment-only", "-o", str(tmp_path / "labels.txt")]
+        assert main(args) == 0
         labels = np.loadtxt(tmp_path / "labels.txt")
         assert labels.shape == (100,) and set(labels) == {0, 1}
+
+
+def test_own_file_chain(tmp_path, capsys):
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    np.save(tmp_path / "arm.npy", scene.X)
+    assert main([str(tmp_path / "arm.npy"), "-k", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "1 chain(s) over 5 parts" in out and out.count(" - ") == 4
 
 
 def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
@@ -31,3 +48,6 @@ def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
     np.save(tmp_path / "tracks.npy", X)
     assert main([str(tmp_path / "tracks.npy"), "-k", "2"]) == 2
     assert "NaN" in capsys.readouterr().err
+    np.save(tmp_path / "odd.npy", np.ones((10, 5)))
+    assert main([str(tmp_path / "odd.npy"), "-k", "2"]) == 2
+    assert "even number" in capsys.readouterr().err
