@@ -178,3 +178,20 @@ def test_pickle_round_trip():
 def test_bad_input(X, params, match):
     with pytest.raises(ValueError, match=match):
         KinematicChainEstimator(**params).fit(X)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_person_at_one_pixel_of_noise(seed):
+    # Pinned from benchmarks/chains.py (exact chain in 20 of 20 seeds at 1 px).
+    scene = make_articulated("human", noise=1.0, random_state=seed)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    kept = model.labels_ >= 0
+    assert segmentation_error(scene.labels[kept], model.labels_[kept]) <= 0.02
+    assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
+
+
+def test_person_with_ten_percent_outliers():
+    scene = make_articulated("human", noise=0.5, outlier_fraction=0.1, random_state=0)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    assert np.mean(model.labels_[scene.labels < 0] == -1) >= 0.9
+    assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
