@@ -71,3 +71,20 @@ def test_k_subspaces_reseeds_a_starved_segment():
 def test_bad_input(X, params, match):
     with pytest.raises(ValueError, match=match):
         ArticulatedMotionClustering(**params).fit(X)
+
+
+def test_too_few_tracks_per_part_and_no_motion():
+    scene = make_articulated("arm", n_points=5, random_state=0)
+    with pytest.raises(ValueError, match="each part needs at least 6"):
+        ArticulatedMotionClustering(5, outlier_threshold=None).fit(scene.X)
+    with pytest.raises(ValueError, match="no motion"):
+        ArticulatedMotionClustering(2).fit(np.zeros((30, 10)))
+
+
+def test_a_segment_too_small_to_fit_is_not_dissolved():
+    scene = make_articulated("arm", random_state=4)
+    labels = scene.labels.copy()
+    labels[:5] = 5  # a 5-row segment: too few for a checked 4-D fit
+    out, _ = k_subspaces(scene.X, labels, 6, 4)
+    # Its rows are never sent to segment 0 wholesale; it is kept or reseeded.
+    assert np.bincount(out, minlength=6).min() >= 5

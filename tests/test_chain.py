@@ -5,6 +5,7 @@ import pickle
 import networkx as nx
 import numpy as np
 import pytest
+from sklearn.base import BaseEstimator
 
 from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
 from skchain.datasets import make_articulated
@@ -195,3 +196,19 @@ def test_person_with_ten_percent_outliers():
     model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
     assert np.mean(model.labels_[scene.labels < 0] == -1) >= 0.9
     assert _edge_set(_edges(model, scene)) == _edge_set(_true_edges(scene))
+
+
+class LabelsOnlyRejector(BaseEstimator):
+    """An outlier rejector with only fit(X, labels) and labels_."""
+
+    def fit(self, X, y):
+        self.labels_ = np.asarray(y)
+        return self
+
+
+def test_a_minimal_outlier_rejector_is_enough():
+    scene = make_articulated("arm", random_state=9)
+    model = KinematicChainEstimator(
+        segmenter=GivenLabels(scene.labels), outlier_rejector=LabelsOnlyRejector()
+    ).fit(scene.X)
+    assert _edges(model, scene) == _true_edges(scene)

@@ -162,3 +162,12 @@ def test_predict_needs_fit_and_same_frames():
     model = LocalSubspaceClustering(random_state=0).fit(X)
     with pytest.raises(ValueError, match="features"):
         model.predict(X[:, :10])
+
+
+def test_predict_never_picks_an_empty_segment():
+    X, _ = make_rigid_motions(2, n_points=20, random_state=3)
+    model = LocalSubspaceClustering(n_clusters=6, refine="nearest", random_state=0).fit(X)
+    empty = [k for k in range(6) if not np.any(model.labels_ == k)]
+    D = model.subspace_distances(X)
+    assert all(np.isinf(D[:, k]).all() for k in empty)
+    assert not set(model.predict(X)) & set(empty)

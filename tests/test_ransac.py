@@ -96,3 +96,17 @@ def test_bad_parameters(scene):
         SubspaceRANSAC(residual_threshold=-1.0).fit(scene.X, scene.labels)
     with pytest.raises(ValueError, match="stop_probability"):
         SubspaceRANSAC(stop_probability=2).fit(scene.X, scene.labels)
+
+
+@pytest.mark.parametrize("n_points", [6, 8])
+def test_small_segments_keep_their_inliers(n_points):
+    # The exact fit of the minimal sample must not set the noise scale.
+    scene = make_articulated("arm", n_points=n_points, noise=0.5, random_state=4)
+    ransac = SubspaceRANSAC(random_state=0).fit(scene.X, scene.labels)
+    assert np.all(ransac.residual_thresholds_ > 0.1)
+    assert np.mean(ransac.inlier_mask_) >= 0.8
+
+
+def test_max_dim_bounds_the_automatic_dimension():
+    scene = make_articulated("arm", noise=0.2, random_state=5)
+    np.testing.assert_array_equal(SubspaceRANSAC(max_dim=2, random_state=0).fit(scene.X, scene.labels).dims_, 2)

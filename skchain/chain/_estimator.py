@@ -53,9 +53,10 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
        linked parts, whose subspaces intersect);
     4. span it with minimum trees, one per object, refusing links above
        ``threshold`` (Algorithm 2 of [1]_);
-    5. type every link from its second principal angle (an **axis** shares
-       two dimensions, a **joint** one) and locate it by intersecting the
-       two parts' trajectory spaces.
+    5. type every link (an **axis** shares two dimensions, a **joint** one)
+       by what sharing a second direction would cost the data
+       (:func:`~skchain.chain.axis_statistic`), and locate it by
+       intersecting the two parts' trajectory spaces.
 
     Read more in the :ref:`User Guide <chains>`.
 
@@ -81,8 +82,10 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         Largest smallest-angle (radians) of a link; parts farther apart
         belong to different objects. The paper used 0.1. ``"auto"`` takes
         3 times the median edge angle of the minimum spanning tree: links
-        sit at the noise floor, unrelated objects well above it.
-    axis_cutoff : float, default=25.0
+        sit at the noise floor, unrelated objects well above it. It needs
+        most tree edges to be links: with as many separate objects as
+        links (independent single parts, say) pass a number.
+    axis_cutoff : float, default=20.0
         A link is an axis when sharing a second direction costs its two
         parts less than ``axis_cutoff`` times the noise energy of one
         direction (see Notes and :func:`skchain.chain.axis_statistic`).
@@ -115,6 +118,8 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         (two points of the axis, shape (2, n_frames, 2)).
     threshold_ : float
         The splitting threshold used.
+    image_origin_ : ndarray of shape (2,)
+        The image point moved to the origin before the chain stage.
     segmenter_, outlier_rejector_ : estimator
         The fitted steps (``outlier_rejector_`` is None for passthrough).
     n_features_in_ : int
@@ -167,7 +172,7 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         segmenter=None,
         outlier_rejector=None,
         threshold="auto",
-        axis_cutoff=25.0,
+        axis_cutoff=20.0,
         random_state=None,
     ):
         self.n_clusters = n_clusters
@@ -207,8 +212,12 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         else:
             self.outlier_rejector_.fit(X, labels)
             labels = np.asarray(self.outlier_rejector_.labels_)
-            dims_of = dict(zip(self.outlier_rejector_.segments_.tolist(),
-                               self.outlier_rejector_.dims_.tolist()))
+            # Rejectors other than SubspaceRANSAC need only labels_; their
+            # parts are then taken as rigid.
+            dims_of = dict.fromkeys(np.unique(labels[labels >= 0]).tolist(), RIGID_DIM)
+            if hasattr(self.outlier_rejector_, "dims_"):
+                dims_of.update(zip(self.outlier_rejector_.segments_.tolist(),
+                                   self.outlier_rejector_.dims_.tolist()))
         self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
         if self.segments_.size == 0:
@@ -261,7 +270,10 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         return clone(self.outlier_rejector)
 
     def predict(self, X):
-        """Part of each trajectory by nearest motion subspace, -1 if none fits.
+        """Part of each trajectory by its nearest motion subspace.
+
+        Every row gets a part (no -1): the distance threshold of an outlier
+        is the outlier rejector's, in other coordinates.
 
         Parameters
         ----------

@@ -48,7 +48,12 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b):
     n_features = rows_a.shape[1]
     dim = max(basis_a.shape[1], basis_b.shape[1])
     n_entries = rows_a.size + rows_b.size
-    free = max((rows_a.shape[0] + rows_b.shape[0]) * (n_features - dim), 1)
+    # Degrees of freedom of the residuals of two rank-d fits.
+    free = max(
+        sum(max(rows.shape[0] - basis.shape[1], 0) * (n_features - basis.shape[1])
+            for rows, basis in ((rows_a, basis_a), (rows_b, basis_b))),
+        1,
+    )
     mean_square = (np.sum(rows_a**2) + np.sum(rows_b**2)) / n_entries
     sigma2 = max(residual / free, _NOISE_FLOOR * mean_square)
     return float(energy * np.sin(theta_2 / 2) ** 2 / (sigma2 * max(n_features - dim, 1)))

@@ -53,6 +53,11 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
     # those, every genuine fit would look like an outlier.
     rounding = _ROUNDING_RESIDUAL**2 * float(np.mean(sq_norms))
     sigma2 = max(float(np.median(own)), rounding)
+    if sigma2 == 0:
+        raise ValueError(
+            "Every trajectory is zero in every frame: there is no motion to "
+            "segment. Check that X holds image coordinates."
+        )
     affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
     np.fill_diagonal(affinity, 1.0)
     return affinity
@@ -100,6 +105,9 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
         for k in range(n_clusters):
             members = np.flatnonzero(labels == k)
             if members.size <= dim + 1:
+                # Too few rows to fit (and check) a subspace: they stay.
+                distances[members] = np.inf
+                distances[members, k] = 0.0
                 continue
             basis = np.linalg.svd(X[members], full_matrices=False)[2][:dim].T
             distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
@@ -199,7 +207,8 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         A trajectory is an outlier when its outlier score (its residual to
         the subspace of its ``outlier_neighbors`` image neighbours, without
         itself, over the median such residual) exceeds ``1 + outlier_threshold
-        * MAD``, the scores' robust spread. ``None`` keeps every trajectory.
+        * 1.4826 * MAD``, MAD the median absolute deviation of the scores
+        from 1. ``None`` keeps every trajectory.
     outlier_neighbors : int, default=20
         Image neighbours of the outlier test.
     n_init : int, default=10
@@ -313,6 +322,13 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
                     f"Only {np.count_nonzero(inliers)} trajectories pass the outlier "
                     f"test, fewer than n_clusters={self.n_clusters}; raise "
                     f"outlier_threshold or set it to None."
+                )
+            if np.count_nonzero(inliers) < self.n_clusters * (dim + 2):
+                raise ValueError(
+                    f"{np.count_nonzero(inliers)} trajectories for {self.n_clusters} "
+                    f"parts: each part needs at least {dim + 2} to fit and check its "
+                    f"{dim}-dimensional subspace. Track more points or ask for fewer "
+                    f"parts."
                 )
             X_in = X[inliers]
             image_distances = all_distances[np.ix_(inliers, inliers)]

@@ -317,7 +317,8 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         Returns
         -------
         distances : ndarray of shape (n_samples, n_clusters)
-            Euclidean distances, in the units of ``X``.
+            Euclidean distances, in the units of ``X``; ``inf`` for a
+            segment left empty by the fit.
         """
         check_is_fitted(self)
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)

@@ -65,9 +65,15 @@ def fit_affine_subspace(rows, dim, *, n_trims=2, threshold=3.0):
 
 
 def affine_distances(X, means, bases):
-    """Distance of each row of ``X`` to each affine subspace, (n, n_segments)."""
+    """Distance of each row of ``X`` to each affine subspace, (n, n_segments).
+
+    An empty segment (NaN mean) is infinitely far from every row.
+    """
     distances = np.empty((X.shape[0], len(bases)))
     for k, (mean, basis) in enumerate(zip(means, bases)):
+        if np.isnan(mean).any():
+            distances[:, k] = np.inf
+            continue
         centred = X - mean
         distances[:, k] = np.linalg.norm(centred - (centred @ basis) @ basis.T, axis=1)
     return distances
@@ -121,7 +127,7 @@ def refine_labels(X, labels, n_clusters, dim, *, mode="ratio", ratio=2.0, max_it
         means, bases = fit_segments(X, labels, n_clusters, dim)
         distances = affine_distances(X, means, bases)
         if mode == "nearest":
-            new = np.nan_to_num(distances, nan=np.inf).argmin(axis=1)
+            new = distances.argmin(axis=1)
         else:
             scales = np.array([
                 MAD_TO_SIGMA * np.median(distances[labels == k, k])

@@ -68,7 +68,7 @@ def make_rigid_motions(
     noise : float, default=0.5
         Standard deviation of the Gaussian noise added to every image
         coordinate, in pixels.
-    rotation : float, default=0.6
+    rotation : float, default=1.0
         Largest rotation of a body over the sequence, in radians.
     translation : float, default=60.0
         Largest image translation of a body over the sequence, in pixels.

@@ -53,9 +53,11 @@ class SubspaceRANSAC(BaseEstimator):
         probability, given the inlier fraction found so far.
     residual_threshold : float or None, default=None
         Largest distance (in the units of ``X``) of an inlier to its
-        segment's subspace. ``None`` sets it per segment to 2.5 times the
-        median distance to a least-median-of-squares fit, which adapts to
-        the noise and is independent of the scene's scale.
+        segment's subspace. ``None`` picks the minimal sample by least
+        median of squares, refits it to its inliers by least squares, and
+        sets the threshold per segment to 2.5 times the median distance to
+        that fit: it adapts to the noise and is independent of the scene's
+        scale.
     random_state : int, RandomState instance or None, default=None
         Seeds the sampling.
 
@@ -181,14 +183,14 @@ class SubspaceRANSAC(BaseEstimator):
 
     def _fit_segment(self, rows, segment, rng):
         m = rows.shape[0]
-        dim = RIGID_DIM if self.dim == "auto" else self.dim
+        dim = min(RIGID_DIM, self.max_dim) if self.dim == "auto" else self.dim
+        dim = min(dim, rows.shape[1])
         if m <= dim:
             raise ValueError(
                 f"Segment {segment} has {m} trajectories, too few to fit and "
                 f"check a {dim}-dimensional subspace (it needs at least "
                 f"{dim + 1}). Lower dim, use fewer segments, or merge this one."
             )
-        dim = min(dim, rows.shape[1])
         while True:
             basis, inliers, threshold, n_trials = self._ransac(rows, dim, rng)
             if self.dim != "auto":
@@ -219,20 +221,28 @@ class SubspaceRANSAC(BaseEstimator):
                 rows[None] - np.einsum("tmk,tdk->tmd", coef, bases), axis=2
             )
             if self.residual_threshold is None:
-                # Least median of squares: no threshold needed to score.
-                scores = np.median(residuals, axis=1)
+                # Least median of squares: no threshold needed to score. The
+                # sampled rows fit exactly and would drag the median to 0 in
+                # a small segment: only the others count.
+                unsampled = residuals.copy()
+                np.put_along_axis(unsampled, samples, np.nan, axis=1)
+                scores = np.nanmedian(unsampled, axis=1)
             else:
                 scores = -np.count_nonzero(residuals <= self.residual_threshold, axis=1)
             k = int(np.argmin(scores))
             if scores[k] < best_score:
                 best_score, best_basis = scores[k], bases[k]
                 best_residuals = residuals[k]
+                best_sample = samples[k]
             n_trials += batch
-            threshold = self._threshold(best_residuals, scale)
+            threshold = self._threshold(np.delete(best_residuals, best_sample), scale)
             inlier_ratio = np.count_nonzero(best_residuals <= threshold) / m
             needed = _trials_needed(inlier_ratio, dim, self.stop_probability)
-        # Refit on the winner's inliers by least squares.
-        threshold = self._threshold(best_residuals, scale)
+        # Refit on the winner's inliers by least squares; its own sample
+        # (residual 0) says nothing about the noise.
+        not_sampled = np.ones(m, dtype=bool)
+        not_sampled[best_sample] = False
+        threshold = self._threshold(best_residuals[not_sampled], scale)
         inliers = best_residuals <= threshold
         if np.count_nonzero(inliers) >= dim:
             _, _, vt = np.linalg.svd(rows[inliers], full_matrices=False)

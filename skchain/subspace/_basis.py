@@ -104,12 +104,12 @@ def subspace_basis(X, dim="auto", *, rank_method="lsa", return_singular_values=F
         if dim != "auto":
             raise ValueError(f"dim must be a positive int or 'auto', got {dim!r}.")
         dim = rank_from_singular_values(s, X.shape, method=rank_method)
-    elif not 1 <= dim <= s.size:
+    elif int(dim) != dim or not 1 <= dim <= s.size:
         raise ValueError(
             f"dim={dim} is out of range: X of shape {X.shape} spans at most "
             f"{s.size} dimensions."
         )
-    basis = Vt[:dim].T
+    basis = Vt[: int(dim)].T
     return (basis, s) if return_singular_values else basis
 
 
