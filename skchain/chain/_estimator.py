@@ -12,6 +12,7 @@ from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
 from ..outliers._ransac import RIGID_DIM
 from ..subspace import distances_to_subspaces
+from ..utils._validation import validate_trajectories
 from ._link_types import axis_statistic
 from ._links import link_position
 from ._proximity import center_image, motion_subspaces, proximity_matrices
@@ -197,13 +198,8 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         -------
         self : object
         """
-        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
-        X = X.astype(np.float64, copy=False)
-        if X.shape[1] % 2:
-            raise ValueError(
-                f"X has {X.shape[1]} columns; trajectories need an x and a y per "
-                f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
-            )
+        X = validate_trajectories(self, X)
+        n_samples = X.shape[0]
         self.segmenter_ = self._make_segmenter()
         labels = _drop_small_parts(np.asarray(self.segmenter_.fit(X).labels_))
         self.outlier_rejector_ = self._make_outlier_rejector()

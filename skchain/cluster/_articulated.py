@@ -9,6 +9,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces
 from ..utils._threads import serial_if_small
+from ..utils._validation import validate_trajectories
 from ._refinement import MAD_TO_SIGMA
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
@@ -296,14 +297,8 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         -------
         self : object
         """
-        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
-        X = X.astype(np.float64, copy=False)
+        X = validate_trajectories(self, X)
         n_samples = X.shape[0]
-        if X.shape[1] % 2:
-            raise ValueError(
-                f"X has {X.shape[1]} columns; image distances need an x and a y "
-                f"per frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
-            )
         if self.n_clusters > n_samples:
             raise ValueError(
                 f"n_clusters={self.n_clusters} exceeds the number of samples "
