@@ -88,3 +88,34 @@ def test_a_segment_too_small_to_fit_is_not_dissolved():
     out, _ = k_subspaces(scene.X, labels, 6, 4)
     # Its rows are never sent to segment 0 wholesale; it is kept or reseeded.
     assert np.bincount(out, minlength=6).min() >= 5
+
+
+def test_trajectory_estimators_behave_like_sklearn_estimators_on_even_columns():
+    # What the estimator checks xfailed for odd column counts test, here on
+    # trajectories: dtypes, input left untouched, parameters untouched,
+    # predict invariant to batching and to row order, pickling.
+    import pickle
+
+    from sklearn.base import clone
+
+    from skchain import KinematicChainEstimator
+
+    scene = make_articulated("arm", noise=0.5, random_state=6)
+    X = scene.X.copy()
+    for estimator in (
+        ArticulatedMotionClustering(5, random_state=0),
+        KinematicChainEstimator(5, random_state=0),
+    ):
+        params = estimator.get_params()
+        model = clone(estimator).fit(X)
+        np.testing.assert_array_equal(X, scene.X)
+        assert estimator.get_params() == params
+        for dtype in (np.float32, np.int64):
+            other = clone(estimator).fit(np.round(X).astype(dtype))
+            assert segmentation_error(model.labels_, other.labels_) <= 0.05
+        full = model.predict(X)
+        np.testing.assert_array_equal(np.concatenate([model.predict(X[:40]), model.predict(X[40:])]), full)
+        order = np.random.default_rng(0).permutation(X.shape[0])
+        np.testing.assert_array_equal(model.predict(X[order]), full[order])
+        np.testing.assert_array_equal(pickle.loads(pickle.dumps(model)).predict(X), full)
+        np.testing.assert_array_equal(model.predict(np.asfortranarray(X)), full)

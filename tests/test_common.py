@@ -7,9 +7,10 @@ from skchain.cluster import ArticulatedMotionClustering
 
 # The chain estimator and the articulated segmenter read X as trajectories,
 # an (x, y) pair per frame, and reject an odd number of columns with a
-# ValueError by design. These checks feed data with 1, 3 or 5 columns; what
-# they test (pickling, dtypes, NaN, subset invariance...) is tested on
-# trajectories in test_chain.py and test_articulated_clustering.py instead.
+# ValueError by design. These checks feed data with 1, 3 or 5 columns; their
+# substance (dtypes, untouched input and parameters, predict invariant to
+# batching and row order, pickling, F-ordered input, NaN) is tested on
+# trajectories in test_articulated_clustering.py and test_chain.py instead.
 _ODD_COLUMNS = {
     name: "needs an even number of columns (x, y per frame); the check uses an odd one"
     for name in (
