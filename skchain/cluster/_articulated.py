@@ -7,9 +7,9 @@ from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
 from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from ..subspace import distances_to_subspaces
+from ..subspace import distances_to_subspaces, subspace_basis
 from ..utils._threads import serial_if_small
-from ..utils._validation import validate_trajectories
+from ..utils._validation import check_n_clusters, validate_trajectories
 from ._refinement import MAD_TO_SIGMA
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
@@ -110,7 +110,7 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
                 distances[members] = np.inf
                 distances[members, k] = 0.0
                 continue
-            basis = np.linalg.svd(X[members], full_matrices=False)[2][:dim].T
+            basis = subspace_basis(X[members], dim)
             distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
             if leave_one_out:
                 distances[members, k] = _leave_one_out_residuals(X[members], dim)
@@ -299,11 +299,7 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         """
         X = validate_trajectories(self, X)
         n_samples = X.shape[0]
-        if self.n_clusters > n_samples:
-            raise ValueError(
-                f"n_clusters={self.n_clusters} exceeds the number of samples "
-                f"({n_samples}); lower n_clusters or pass more trajectories."
-            )
+        check_n_clusters(self.n_clusters, n_samples)
         neighborhoods = _check_neighborhoods(self.neighborhoods)
         dim = min(self.subspace_dim, X.shape[1])
         with serial_if_small(n_samples):
@@ -353,7 +349,7 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         self.labels_ = np.full(n_samples, -1)
         self.labels_[inliers] = labels
         self.subspaces_ = [
-            np.linalg.svd(X[self.labels_ == k], full_matrices=False)[2][:dim].T
+            subspace_basis(X[self.labels_ == k], min(dim, np.count_nonzero(self.labels_ == k)))
             if np.any(self.labels_ == k) else np.zeros((X.shape[1], 0))
             for k in range(self.n_clusters)
         ]

@@ -10,8 +10,9 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import subspace_affinity
 from ..subspace._rank import rank_from_singular_values
-from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ..utils._threads import serial_if_small
+from ..utils._validation import check_n_clusters
+from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
 
@@ -237,11 +238,7 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
         X = X.astype(np.float64, copy=False)
         n_samples = X.shape[0]
-        if self.n_clusters > n_samples:
-            raise ValueError(
-                f"n_clusters={self.n_clusters} exceeds the number of samples "
-                f"({n_samples}); lower n_clusters or pass more trajectories."
-            )
+        check_n_clusters(self.n_clusters, n_samples)
         with serial_if_small(n_samples):
             sphere = self._sphere_embedding(X)
             local_bases = self._local_subspaces(sphere)

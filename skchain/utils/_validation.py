@@ -34,3 +34,12 @@ def validate_trajectories(estimator, X, *, reset=True):
             f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
         )
     return X.astype(np.float64, copy=False)
+
+
+def check_n_clusters(n_clusters, n_samples):
+    """A clusterer cannot make more clusters than it has samples."""
+    if n_clusters > n_samples:
+        raise ValueError(
+            f"n_clusters={n_clusters} exceeds the number of samples "
+            f"({n_samples}); lower n_clusters or pass more trajectories."
+        )
