@@ -22,6 +22,8 @@ from .metrics import match_labels, segmentation_error
 
 def _load(path):
     path = Path(path)
+    if not path.exists():
+        raise ValueError(f"No such file or folder: {path}.")
     if path.is_dir() or path.name.endswith("_truth.mat"):
         sequence = load_hopkins_sequence(path)
         return sequence.X, sequence.labels, sequence.name, None

@@ -43,7 +43,11 @@ def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
     np.save(tmp_path / "tracks.npy", X)
     assert main([str(tmp_path / "tracks.npy")]) == 2
     assert "--n-clusters" in capsys.readouterr().err
+    assert main([str(tmp_path / "missing.npy"), "-k", "2"]) == 2
+    assert "No such file" in capsys.readouterr().err
+    (tmp_path / "tracks.xyz").write_text("1 2")
     assert main([str(tmp_path / "tracks.xyz")]) == 2
+    assert "Cannot read" in capsys.readouterr().err
     X[0, 0] = np.nan
     np.save(tmp_path / "tracks.npy", X)
     assert main([str(tmp_path / "tracks.npy"), "-k", "2"]) == 2
