@@ -32,10 +32,22 @@ _ODD_COLUMNS = {
 # motion to segment, so the label agreement the check asks for is undefined.
 _NO_MOTION = {"check_clustering": "2-column blobs are a single frame with no motion"}
 
+# As Pipeline steps, the segmenters append the segment column: fit_transform
+# appends the training labels (labels_), transform the labels of predict (the
+# nearest subspace), and the two differ on rows the fit placed by more than
+# nearness: the refinement's robust ratio rule, or RANSAC's given segments
+# (transform, without y, cannot know them). Tested on trajectories in
+# test_pipeline.py: fit_transform ends with labels_, transform with predict,
+# and RANSAC's transform reproduces labels_ when the segments come in the column.
+_TRAINING_LABELS = {
+    name: "fit_transform appends labels_, transform the nearest-subspace labels"
+    for name in ("check_transformer_general", "check_transformer_data_not_an_array")
+}
+
 # Checks that cannot apply, with the reason. Keep this list short and honest.
 EXPECTED_FAILED_CHECKS = {
-    "LocalSubspaceClustering": {},
-    "SubspaceRANSAC": {},
+    "LocalSubspaceClustering": _TRAINING_LABELS,
+    "SubspaceRANSAC": _TRAINING_LABELS,
     "KinematicChainEstimator": _ODD_COLUMNS | _NO_MOTION,
     "ArticulatedMotionClustering": _ODD_COLUMNS | _NO_MOTION,
 }

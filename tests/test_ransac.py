@@ -73,7 +73,7 @@ def test_fixed_threshold_and_reproducibility(scene):
 @pytest.mark.parametrize(
     "y, match",
     [
-        (None, "requires y"),
+        (None, "reads the segment labels from the last column of X"),
         (np.zeros(5, dtype=int), "labels for"),
         (np.full(110, 0.5), "integer segment labels"),
         (np.full(110, -3), ">= 0, or -1"),
@@ -87,8 +87,16 @@ def test_bad_labels(scene, y, match):
 def test_segment_too_small_for_its_subspace(scene):
     y = scene.labels.copy()
     y[:3] = 9  # a segment of 3 trajectories
-    with pytest.raises(ValueError, match="Segment 9 has 3 trajectories"):
-        SubspaceRANSAC(dim=4).fit(scene.X, y)
+    with pytest.warns(UserWarning, match=r"Segment\(s\) \[9\] have at most 4"):
+        ransac = SubspaceRANSAC(dim=4, random_state=0).fit(scene.X, y)
+    assert np.all(ransac.labels_[:3] == -1)
+    assert 9 not in ransac.segments_
+    np.testing.assert_array_equal(ransac.labels_[3:] >= 0, ransac.inlier_mask_[3:])
+
+
+def test_no_segment_large_enough(scene):
+    with pytest.raises(ValueError, match="No segment has more than 4 trajectories"):
+        SubspaceRANSAC(dim=4).fit(scene.X[:8], np.repeat([0, 1], 4))
 
 
 def test_bad_parameters(scene):

@@ -10,23 +10,33 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
-from ..outliers._ransac import RIGID_DIM
 from ..subspace import distances_to_subspaces
-from ..utils._validation import validate_trajectories
+from ..subspace._rank import RIGID_DIM, motion_dimension
+from ..utils._scoring import SubspaceScoreMixin
+from ..utils._segment_column import OUTLIER, split_segment_column
+from ..utils._validation import check_even_columns, validate_trajectories
 from ._link_types import axis_statistic
 from ._links import link_position
 from ._proximity import center_image, motion_subspaces, proximity_matrices
 from ._trees import grow_chains, proximity_graph, split_threshold
 
 
-def _drop_small_parts(labels, dims_of=None):
+# Largest dimension part_dim="auto" gives a part (a non-rigid part of K key
+# shapes spans up to 3K + 1), as SubspaceRANSAC's max_dim.
+_MAX_PART_DIM = 10
+
+# Relative size of rounding errors in a residual, as a floor on thresholds.
+_ROUNDING = 1e-9
+
+
+def _drop_small_parts(labels, dims_of):
     """Mark parts too small for their motion subspace as outliers, with a warning.
 
     A part needs more trajectories than its subspace has dimensions, or its
     subspace is not determined (and says nothing about its links).
     """
     ids, counts = np.unique(labels[labels >= 0], return_counts=True)
-    dims = np.array([RIGID_DIM if dims_of is None else dims_of[int(i)] for i in ids])
+    dims = np.array([dims_of[int(i)] for i in ids], dtype=int)
     small = ids[counts <= dims]
     if small.size:
         warnings.warn(
@@ -37,11 +47,11 @@ def _drop_small_parts(labels, dims_of=None):
             f"fit the scene better.",
             UserWarning,
         )
-        labels = np.where(np.isin(labels, small), -1, labels)
+        labels = np.where(np.isin(labels, small), OUTLIER, labels)
     return labels
 
 
-class KinematicChainEstimator(ClusterMixin, BaseEstimator):
+class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     """Kinematic chains of articulated objects from feature trajectories.
 
     The method of Yan & Pollefeys [1]_:
@@ -66,19 +76,23 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
     n_clusters : int, default=None
         Number of parts, passed to the default segmenter. Required unless
         ``segmenter`` is given.
-    segmenter : estimator or None, default=None
+    segmenter : estimator, "precomputed" or None, default=None
         A clusterer with ``fit`` and ``labels_``; cloned. ``None`` uses
         :class:`~skchain.cluster.ArticulatedMotionClustering` ``(n_clusters,
         random_state=random_state)``, built for linked parts; the paper's
         segmentation is ``LocalSubspaceClustering(n_clusters, rank="noise")``
         (the rank is estimated: linked parts' subspaces intersect, so their
-        sum has fewer than 4 dimensions per part).
+        sum has fewer than 4 dimensions per part). ``"precomputed"`` reads
+        the segmentation from the last column of ``X`` (the ``segment``
+        column that :class:`~skchain.LocalSubspaceClustering` and
+        :class:`~skchain.SubspaceRANSAC` append as Pipeline steps), -1
+        marking outliers; see the :ref:`User Guide <pipelines>`.
     outlier_rejector : estimator, "passthrough" or None, default=None
         An estimator with ``fit(X, labels)`` and ``labels_`` (-1 for
         outliers); cloned. ``None`` uses
-        ``SubspaceRANSAC(random_state=random_state)``; ``"passthrough"``
-        keeps every trajectory and fits each part's subspace (dimension 4)
-        by least squares.
+        ``SubspaceRANSAC(random_state=random_state)``, or nothing with
+        ``segmenter="precomputed"`` (the column arrives with its outliers
+        marked); ``"passthrough"`` keeps every trajectory.
     threshold : float or "auto", default="auto"
         Largest smallest-angle (radians) of a link; parts farther apart
         belong to different objects. The paper used 0.1. ``"auto"`` takes
@@ -90,6 +104,11 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         A link is an axis when sharing a second direction costs its two
         parts less than ``axis_cutoff`` times the noise energy of one
         direction (see Notes and :func:`skchain.chain.axis_statistic`).
+    part_dim : int or "auto", default="auto"
+        Dimension of each part's motion subspace: 4 for a rigid part under
+        an affine camera, more for a non-rigid one. ``"auto"`` reads it from
+        the part's trajectories (:func:`~skchain.subspace.motion_dimension`:
+        the Gavish-Donoho rank, at least 4, at most 10).
     random_state : int, RandomState instance or None, default=None
         Passed to the default segmenter and outlier rejector.
 
@@ -119,10 +138,14 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         (two points of the axis, shape (2, n_frames, 2)).
     threshold_ : float
         The splitting threshold used.
+    residual_thresholds_ : ndarray of shape (n_segments,)
+        Per part, the largest distance of its training trajectories to its
+        subspace: :meth:`predict` calls a trajectory farther than that from
+        its nearest part an outlier.
     image_origin_ : ndarray of shape (2,)
         The image point moved to the origin before the chain stage.
-    segmenter_, outlier_rejector_ : estimator
-        The fitted steps (``outlier_rejector_`` is None for passthrough).
+    segmenter_, outlier_rejector_ : estimator or None
+        The fitted steps (None when precomputed or passthrough).
     n_features_in_ : int
 
     Notes
@@ -159,10 +182,11 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
 
     _parameter_constraints: dict = {
         "n_clusters": [Interval(Integral, 1, None, closed="left"), None],
-        "segmenter": [HasMethods(["fit"]), None],
+        "segmenter": [HasMethods(["fit"]), StrOptions({"precomputed"}), None],
         "outlier_rejector": [HasMethods(["fit"]), StrOptions({"passthrough"}), None],
         "threshold": [Interval(Real, 0, None, closed="neither"), StrOptions({"auto"})],
         "axis_cutoff": [Interval(Real, 0, None, closed="neither")],
+        "part_dim": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
         "random_state": ["random_state"],
     }
 
@@ -174,6 +198,7 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         outlier_rejector=None,
         threshold="auto",
         axis_cutoff=20.0,
+        part_dim="auto",
         random_state=None,
     ):
         self.n_clusters = n_clusters
@@ -181,6 +206,7 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         self.outlier_rejector = outlier_rejector
         self.threshold = threshold
         self.axis_cutoff = axis_cutoff
+        self.part_dim = part_dim
         self.random_state = random_state
 
     @_fit_context(prefer_skip_nested_validation=False)
@@ -190,30 +216,24 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         Parameters
         ----------
         X : array-like of shape (n_trajectories, 2 * n_frames)
-            Rows ``x_1, y_1, x_2, y_2, ...``.
+            Rows ``x_1, y_1, x_2, y_2, ...``; with
+            ``segmenter="precomputed"``, followed by the segment column.
         y : Ignored
-            Not used, present for API consistency.
+            Not used, present for API consistency (true labels go to
+            :meth:`score`).
 
         Returns
         -------
         self : object
         """
-        X = validate_trajectories(self, X)
-        n_samples = X.shape[0]
-        self.segmenter_ = self._make_segmenter()
-        labels = _drop_small_parts(np.asarray(self.segmenter_.fit(X).labels_))
+        X, labels = self._segment(X)
         self.outlier_rejector_ = self._make_outlier_rejector()
-        if self.outlier_rejector_ is None:
-            dims_of = dict.fromkeys(np.unique(labels[labels >= 0]).tolist(), RIGID_DIM)
-        else:
-            self.outlier_rejector_.fit(X, labels)
-            labels = np.asarray(self.outlier_rejector_.labels_)
-            # Rejectors other than SubspaceRANSAC need only labels_; their
-            # parts are then taken as rigid.
-            dims_of = dict.fromkeys(np.unique(labels[labels >= 0]).tolist(), RIGID_DIM)
-            if hasattr(self.outlier_rejector_, "dims_"):
-                dims_of.update(zip(self.outlier_rejector_.segments_.tolist(),
-                                   self.outlier_rejector_.dims_.tolist()))
+        if self.outlier_rejector_ is not None:
+            labels = np.asarray(self.outlier_rejector_.fit(X, labels).labels_)
+        centred, self.image_origin_ = center_image(X)
+        dims_of = {
+            int(s): self._part_dim(centred[labels == s]) for s in np.unique(labels[labels >= 0])
+        }
         self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
         if self.segments_.size == 0:
@@ -224,8 +244,8 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
         sizes = np.array([np.count_nonzero(labels == s) for s in self.segments_])
         dims = np.array([dims_of[int(s)] for s in self.segments_])
 
-        centred, self.image_origin_ = center_image(X)
         self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)
+        self.residual_thresholds_ = self._training_residuals(centred, labels)
         self.proximity_, self.second_proximity_ = proximity_matrices(self.subspaces_)
         self.graph_ = proximity_graph(
             self.proximity_, self.second_proximity_, self.segments_, sizes, dims
@@ -248,41 +268,107 @@ class KinematicChainEstimator(ClusterMixin, BaseEstimator):
                     edge["axis_points"] = axis_points
         return self
 
-    def _make_segmenter(self):
+    def _segment(self, X):
+        """Validated trajectories and the segmenter's labels (or the segment column)."""
+        if self.segmenter == "precomputed":
+            self.segmenter_ = None
+            X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+            X, labels = split_segment_column(X.astype(np.float64, copy=False))
+            check_even_columns(
+                X, what="X without its segment column (the last one)",
+                hint=" Did a SubspaceRANSAC step read y rather than the segment "
+                "column? Set its segments='column'.",
+            )
+            return X, labels
+        X = validate_trajectories(self, X)
         if self.segmenter is None:
             if self.n_clusters is None:
                 raise ValueError(
                     "Pass the number of parts as n_clusters, or a segmenter "
                     "configured with it."
                 )
-            return ArticulatedMotionClustering(self.n_clusters, random_state=self.random_state)
-        return clone(self.segmenter)
+            self.segmenter_ = ArticulatedMotionClustering(
+                self.n_clusters, random_state=self.random_state
+            )
+        else:
+            self.segmenter_ = clone(self.segmenter)
+        return X, np.asarray(self.segmenter_.fit(X).labels_)
 
     def _make_outlier_rejector(self):
         if self.outlier_rejector == "passthrough":
             return None
         if self.outlier_rejector is None:
+            if self.segmenter == "precomputed":
+                # The segment column comes with its outliers already marked.
+                return None
             return SubspaceRANSAC(random_state=self.random_state)
         return clone(self.outlier_rejector)
 
-    def predict(self, X):
-        """Part of each trajectory by its nearest motion subspace.
+    def _part_dim(self, rows):
+        if self.part_dim == "auto":
+            return motion_dimension(rows, max_dim=_MAX_PART_DIM)
+        return self.part_dim
 
-        Every row gets a part (no -1): the distance threshold of an outlier
-        is the outlier rejector's, in other coordinates.
+    def _training_residuals(self, centred, labels):
+        """Per part, the largest distance of its own trajectories to its subspace."""
+        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
+        thresholds = []
+        for segment, basis in zip(self.segments_, self.subspaces_):
+            own = distances_to_subspaces(centred[labels == segment], [basis])[:, 0]
+            # A margin over rounding: the farthest training trajectory must stay
+            # in, however the rows of a later predict are batched.
+            thresholds.append(float(own.max()) * (1 + 1e-6) + _ROUNDING * scale)
+        return np.array(thresholds)
+
+    def _trajectories(self, X):
+        """Validated, centred trajectories of ``X`` and its segment column, if any."""
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = X.astype(np.float64, copy=False)
+        given = None
+        if self.segmenter == "precomputed":
+            X, given = split_segment_column(X)
+        return X - np.tile(self.image_origin_, X.shape[1] // 2), given
+
+    def predict(self, X):
+        """Part of each trajectory: its nearest motion subspace, -1 if too far from all.
+
+        A trajectory is an outlier (-1) when it lies farther from its
+        nearest part's subspace than any training trajectory of that part
+        (``residual_thresholds_``). With ``segmenter="precomputed"`` the
+        parts are read from the segment column of ``X``; parts the fit did
+        not keep become -1.
 
         Parameters
         ----------
         X : array-like of shape (n_trajectories, 2 * n_frames)
-            New trajectories over the same frames.
+            New trajectories over the same frames (and, with
+            ``segmenter="precomputed"``, their segment column).
 
         Returns
         -------
         labels : ndarray of shape (n_trajectories,)
         """
-        check_is_fitted(self)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        X = X.astype(np.float64, copy=False) - np.tile(self.image_origin_, X.shape[1] // 2)
-        distances = distances_to_subspaces(X, self.subspaces_)
+        centred, given = self._trajectories(X)
+        if given is not None:
+            return np.where(np.isin(given, self.segments_), given, OUTLIER)
+        distances = distances_to_subspaces(centred, self.subspaces_)
         nearest = distances.argmin(axis=1)
-        return self.segments_[nearest]
+        close = distances[np.arange(len(nearest)), nearest] <= self.residual_thresholds_[nearest]
+        return np.where(close, self.segments_[nearest], OUTLIER)
+
+    def _subspace_fit(self, X):
+        centred, _ = self._trajectories(X)
+        distances = distances_to_subspaces(centred, self.subspaces_)
+        nearest = distances.argmin(axis=1)
+        n_features = centred.shape[1]
+        dims = np.array([basis.shape[1] for basis in self.subspaces_])
+        n_params = int(np.sum(dims * (n_features - dims)))
+        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
+        return (
+            distances[np.arange(len(nearest)), nearest],
+            n_features - dims[nearest],
+            n_params,
+            self.labels_.size,
+            scale,
+        )

@@ -3,20 +3,21 @@
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
+from sklearn.base import BaseEstimator, ClusterMixin, TransformerMixin, _fit_context
 from sklearn.neighbors import NearestNeighbors
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import subspace_affinity
 from ..subspace._rank import rank_from_singular_values
+from ..utils._segment_column import feature_names_with_segment, with_segment_column
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
 
-class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
+class LocalSubspaceClustering(ClusterMixin, TransformerMixin, BaseEstimator):
     """Segment rows lying near a union of subspaces by Local Subspace Affinity.
 
     The method of Yan & Pollefeys [1]_, for feature trajectories (one row
@@ -321,6 +322,65 @@ class LocalSubspaceClustering(ClusterMixin, BaseEstimator):
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
         X = X.astype(np.float64, copy=False)
         return affine_distances(X, self.segment_means_, self.subspaces_)
+
+    def fit_transform(self, X, y=None):
+        """Fit, then return ``X`` with ``labels_`` appended as its last column.
+
+        The segment column of a Pipeline (see :meth:`transform`).
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+        y : Ignored
+            Not used, present for API consistency.
+
+        Returns
+        -------
+        X_out : ndarray of shape (n_samples, n_features + 1)
+            ``X``, then the segment of each row.
+        """
+        self.fit(X)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        return with_segment_column(X.astype(np.float64, copy=False), self.labels_)
+
+    def transform(self, X):
+        """``X`` with the segment of each row (:meth:`predict`) as a last column.
+
+        This is how a segmentation travels down a
+        :class:`~sklearn.pipeline.Pipeline`, which passes only ``X`` from
+        step to step: the next step (a
+        :class:`~skchain.SubspaceRANSAC`, a
+        ``KinematicChainEstimator(segmenter="precomputed")``) reads the last
+        column. :meth:`fit_transform` appends ``labels_`` instead, the
+        training segmentation. Read more in the :ref:`User Guide <pipelines>`.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+
+        Returns
+        -------
+        X_out : ndarray of shape (n_samples, n_features + 1)
+        """
+        labels = self.predict(X)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        return with_segment_column(X.astype(np.float64, copy=False), labels)
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns: the input's, then ``"segment"``.
+
+        Parameters
+        ----------
+        input_features : array-like of str or None, default=None
+            Input column names; ``feature_names_in_`` or ``x0, x1, ...`` by
+            default.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str objects
+        """
+        check_is_fitted(self)
+        return feature_names_with_segment(self, input_features, has_column=False)
 
     def predict(self, X):
         """Assign each row of ``X`` to the segment with the nearest subspace.

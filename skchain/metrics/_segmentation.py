@@ -60,6 +60,31 @@ def segmentation_error(labels_true, labels_pred):
     return float(1.0 - table[rows, cols].sum() / table.sum())
 
 
+def segmentation_accuracy(labels_true, labels_pred):
+    """Fraction of rows correctly classified under the best matching of segments.
+
+    ``1 - segmentation_error(labels_true, labels_pred)``: greater is better,
+    as :func:`sklearn.metrics.make_scorer` expects by default.
+
+    Parameters
+    ----------
+    labels_true : array-like of shape (n_samples,)
+    labels_pred : array-like of shape (n_samples,)
+
+    Returns
+    -------
+    accuracy : float
+        In ``[0, 1]``.
+
+    Examples
+    --------
+    >>> from skchain.metrics import segmentation_accuracy
+    >>> segmentation_accuracy([0, 0, 1, 1], [1, 1, 0, 1])
+    0.75
+    """
+    return 1.0 - segmentation_error(labels_true, labels_pred)
+
+
 def _best_matching(labels_true, labels_pred):
     """Contingency table (predicted x true) and its maximum matching."""
     true = column_or_1d(labels_true, warn=True)

@@ -1,19 +1,23 @@
 """RANSAC fitting of each segment's motion subspace; outliers get label -1."""
 
+import warnings
 from numbers import Integral, Real
 
 import numpy as np
-from sklearn.base import BaseEstimator, _fit_context
+from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
-from sklearn.utils.multiclass import type_of_target
-from sklearn.utils.validation import column_or_1d, validate_data
+from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces
-from ..subspace._rank import rank_from_singular_values
-
-# Dimension of a rigid part's motion subspace under an affine camera.
-RIGID_DIM = 4
+from ..subspace._rank import RIGID_DIM, motion_dimension
+from ..utils._segment_column import (
+    SEGMENT_COLUMN,
+    check_segment_labels,
+    feature_names_with_segment,
+    split_segment_column,
+    with_segment_column,
+)
 
 # Inlier residuals of Gaussian noise concentrate near their median (they are
 # chi-distributed with 2F - d degrees of freedom), so a small multiple of the
@@ -27,7 +31,7 @@ _ROUNDING = 1e-9
 _BATCH = 64
 
 
-class SubspaceRANSAC(BaseEstimator):
+class SubspaceRANSAC(TransformerMixin, BaseEstimator):
     """Fit each segment's motion subspace by RANSAC and mark its outliers.
 
     For every segment of ``y``, minimal samples of ``dim`` trajectories span
@@ -58,6 +62,17 @@ class SubspaceRANSAC(BaseEstimator):
         sets the threshold per segment to 2.5 times the median distance to
         that fit: it adapts to the noise and is independent of the scene's
         scale.
+    segments : {"auto", "y", "column"}, default="auto"
+        Where the segment labels come from:
+
+        - ``"y"``: the ``y`` of :meth:`fit`; ``X`` holds trajectories only;
+        - ``"column"``: the last column of ``X`` (the ``segment`` column a
+          segmenter's ``transform`` appends in a Pipeline; see the
+          :ref:`User Guide <pipelines>`); ``y`` is ignored;
+        - ``"auto"``: ``"y"`` when ``y`` is given, else ``"column"``.
+
+        A Pipeline fitted with a ``y`` (say, true labels for a scorer)
+        passes it to this step too: there, ask for ``"column"``.
     random_state : int, RandomState instance or None, default=None
         Seeds the sampling.
 
@@ -79,6 +94,8 @@ class SubspaceRANSAC(BaseEstimator):
         Threshold used for each segment.
     n_trials_ : ndarray of shape (n_segments,)
         Samples drawn for each segment.
+    segment_source_ : {"y", "column"}
+        Where the labels were read from in :meth:`fit`.
     n_features_in_ : int
         Number of features seen during :meth:`fit`.
 
@@ -107,6 +124,7 @@ class SubspaceRANSAC(BaseEstimator):
         "max_trials": [Interval(Integral, 1, None, closed="left")],
         "stop_probability": [Interval(Real, 0, 1, closed="both")],
         "residual_threshold": [Interval(Real, 0, None, closed="left"), None],
+        "segments": [StrOptions({"auto", "y", "column"})],
         "random_state": ["random_state"],
     }
 
@@ -118,6 +136,7 @@ class SubspaceRANSAC(BaseEstimator):
         max_trials=200,
         stop_probability=0.99,
         residual_threshold=None,
+        segments="auto",
         random_state=None,
     ):
         self.dim = dim
@@ -125,36 +144,54 @@ class SubspaceRANSAC(BaseEstimator):
         self.max_trials = max_trials
         self.stop_probability = stop_probability
         self.residual_threshold = residual_threshold
+        self.segments = segments
         self.random_state = random_state
 
     @_fit_context(prefer_skip_nested_validation=True)
-    def fit(self, X, y):
+    def fit(self, X, y=None):
         """Fit each segment's subspace and find the outliers.
 
         Parameters
         ----------
-        X : array-like of shape (n_samples, n_features)
-            Trajectories, one per row.
-        y : array-like of shape (n_samples,)
+        X : array-like of shape (n_samples, n_features) or \
+                (n_samples, n_features + 1)
+            Trajectories, one per row; with ``segments="column"`` (or
+            ``"auto"`` and no ``y``) followed by the segment column.
+        y : array-like of shape (n_samples,), default=None
             Segment label of each row (integers); -1 marks rows already
-            known to be outliers.
+            known to be outliers. Required unless the labels come in the
+            segment column.
 
         Returns
         -------
         self : object
         """
-        labels = _check_segment_labels(y, _num_rows(X))
         X = validate_data(
             self, X, dtype=[np.float64, np.float32], ensure_min_samples=2, ensure_min_features=2
         )
         X = X.astype(np.float64, copy=False)
+        self.segment_source_ = self._segment_source(y)
+        if self.segment_source_ == "column":
+            try:
+                X, labels = split_segment_column(X)
+            except ValueError as exc:
+                if self.segments == "column":
+                    raise
+                raise ValueError(
+                    f"SubspaceRANSAC requires y to be passed, but the target y is "
+                    f"None; without it, it reads the segment labels from the last "
+                    f"column of X (segments='auto'), and: {exc} Pass the segment "
+                    f"labels as y, or put a segmenter before this step."
+                ) from exc
+        else:
+            labels = check_segment_labels(y, X.shape[0])
         rng = check_random_state(self.random_state)
-        self.segments_ = np.unique(labels[labels >= 0])
+        self.segments_ = self._fittable_segments(labels, X.shape[1])
         self.labels_ = np.full(X.shape[0], -1)
         self.subspaces_, dims, thresholds, trials = [], [], [], []
         for segment in self.segments_:
             members = np.flatnonzero(labels == segment)
-            basis, inliers, threshold, n_trials = self._fit_segment(X[members], segment, rng)
+            basis, inliers, threshold, n_trials = self._fit_segment(X[members], rng)
             self.labels_[members[inliers]] = segment
             self.subspaces_.append(basis)
             dims.append(basis.shape[1])
@@ -166,14 +203,14 @@ class SubspaceRANSAC(BaseEstimator):
         self.inlier_mask_ = self.labels_ >= 0
         return self
 
-    def fit_predict(self, X, y):
+    def fit_predict(self, X, y=None):
         """Fit, then return ``labels_`` (segment labels, -1 for outliers).
 
         Parameters
         ----------
         X : array-like of shape (n_samples, n_features)
-        y : array-like of shape (n_samples,)
-            Segment labels.
+        y : array-like of shape (n_samples,), default=None
+            Segment labels, unless they come in the segment column.
 
         Returns
         -------
@@ -181,26 +218,134 @@ class SubspaceRANSAC(BaseEstimator):
         """
         return self.fit(X, y).labels_
 
-    def _fit_segment(self, rows, segment, rng):
-        m = rows.shape[0]
-        dim = min(RIGID_DIM, self.max_dim) if self.dim == "auto" else self.dim
-        dim = min(dim, rows.shape[1])
-        if m <= dim:
+    def fit_transform(self, X, y=None):
+        """Fit, then return the trajectories with their ``labels_`` as last column.
+
+        The segment column of a Pipeline: see :meth:`transform`.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features) or \
+                (n_samples, n_features + 1)
+        y : array-like of shape (n_samples,), default=None
+
+        Returns
+        -------
+        X_out : ndarray of shape (n_samples, n_features + 1)
+            The trajectories, then ``labels_`` (-1 for outliers).
+        """
+        self.fit(X, y)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        trajectories = X[:, :-1] if self.segment_source_ == "column" else X
+        return with_segment_column(trajectories.astype(np.float64, copy=False), self.labels_)
+
+    def transform(self, X):
+        """The trajectories with their segment, -1 where they fit it no better than an outlier.
+
+        With a segment column (as fitted), each row keeps its segment if it
+        lies within that segment's ``residual_thresholds_`` of its subspace
+        and gets -1 otherwise; on the training rows this reproduces
+        ``labels_``. Without one (fitted with ``y``), each row takes the
+        segment of its nearest subspace, or -1 when that one is beyond its
+        threshold.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features_in_)
+            Rows over the same frames as in :meth:`fit`.
+
+        Returns
+        -------
+        X_out : ndarray of shape (n_samples, n_features + 1)
+            The trajectories, then the segment column.
+        """
+        check_is_fitted(self)
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = X.astype(np.float64, copy=False)
+        if self.segment_source_ == "column":
+            X, given = split_segment_column(X)
+            distances = distances_to_subspaces(X, self.subspaces_)
+            known = np.isin(given, self.segments_)
+            index = np.searchsorted(self.segments_, given).clip(0, max(len(self.segments_) - 1, 0))
+        else:
+            distances = distances_to_subspaces(X, self.subspaces_)
+            index = _nearest(distances, X)
+            known = np.ones(X.shape[0], dtype=bool)
+        rows = np.arange(X.shape[0])
+        fits = known & (distances[rows, index] <= self.residual_thresholds_[index])
+        labels = np.where(fits, self.segments_[index], -1)
+        return with_segment_column(X, labels)
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns: the trajectory columns, then ``"segment"``.
+
+        Parameters
+        ----------
+        input_features : array-like of str or None, default=None
+            Input column names; ``feature_names_in_`` or ``x0, x1, ...`` by
+            default.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str objects
+        """
+        check_is_fitted(self)
+        return feature_names_with_segment(
+            self, input_features, has_column=self.segment_source_ == "column"
+        )
+
+    def _segment_source(self, y):
+        if self.segments == "column" or (self.segments == "auto" and y is None):
+            return "column"
+        if y is None:
             raise ValueError(
-                f"Segment {segment} has {m} trajectories, too few to fit and "
-                f"check a {dim}-dimensional subspace (it needs at least "
-                f"{dim + 1}). Lower dim, use fewer segments, or merge this one."
+                "SubspaceRANSAC requires y to be passed, but the target y is None: "
+                "give the segment label of every trajectory, for instance "
+                "LocalSubspaceClustering(...).fit(X).labels_, or append them to X "
+                "as its last column with segments='column'."
             )
+        return "y"
+
+    def _start_dim(self, n_features):
+        dim = min(RIGID_DIM, self.max_dim) if self.dim == "auto" else self.dim
+        return min(dim, n_features)
+
+    def _fittable_segments(self, labels, n_features):
+        """The segments with more rows than their subspace has dimensions.
+
+        A smaller one cannot be fitted and checked: its rows become
+        outliers, with a warning; with no segment left, nothing can be fitted.
+        """
+        segments, counts = np.unique(labels[labels >= 0], return_counts=True)
+        dim = self._start_dim(n_features)
+        small = counts <= dim
+        if small.all():
+            raise ValueError(
+                f"No segment has more than {dim} trajectories, the fewest that "
+                f"fit and check a {dim}-dimensional subspace (sizes: "
+                f"{counts.tolist()}). Track more points, use fewer segments, or "
+                f"lower dim."
+            )
+        if small.any():
+            warnings.warn(
+                f"Segment(s) {segments[small].tolist()} have at most {dim} "
+                f"trajectories, too few to fit and check a {dim}-dimensional "
+                f"subspace: their trajectories are marked as outliers (-1). "
+                f"Fewer segments may fit the scene better.",
+                UserWarning,
+            )
+        return segments[~small]
+
+    def _fit_segment(self, rows, rng):
+        m = rows.shape[0]
+        dim = self._start_dim(rows.shape[1])
         while True:
             basis, inliers, threshold, n_trials = self._ransac(rows, dim, rng)
             if self.dim != "auto":
                 break
             # Raise the dimension while the inliers show more structure than
             # noise (a non-rigid part), within what the segment can support.
-            kept = rows[inliers]
-            s = np.linalg.svd(kept, compute_uv=False)
-            seen = rank_from_singular_values(s, kept.shape, method="noise")
-            larger = min(seen, self.max_dim, m - 1, rows.shape[1])
+            larger = motion_dimension(rows[inliers], min_dim=dim, max_dim=min(self.max_dim, m - 1))
             if larger <= dim:
                 break
             dim = larger
@@ -263,6 +408,8 @@ class SubspaceRANSAC(BaseEstimator):
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
+        # Without y the labels are read from the last column, which generic
+        # data does not have: y is required unless X is built for it.
         tags.target_tags.required = True
         return tags
 
@@ -277,33 +424,12 @@ def _trials_needed(inlier_ratio, dim, probability):
     return int(np.ceil(np.log(1.0 - probability) / np.log(1.0 - good)))
 
 
-def _num_rows(X):
-    return X.shape[0] if hasattr(X, "shape") else len(X)
+def _nearest(distances, X):
+    """Index of each row's nearest subspace; ties within rounding go to the first.
 
-
-def _check_segment_labels(y, n_samples):
-    if y is None:
-        raise ValueError(
-            "SubspaceRANSAC requires y to be passed, but the target y is None: "
-            "give the segment label of every trajectory, for instance "
-            "LocalSubspaceClustering(...).fit(X).labels_."
-        )
-    type_of_target(y, input_name="y", raise_unknown=True)
-    labels = column_or_1d(y, warn=True)
-    if labels.shape[0] != n_samples:
-        raise ValueError(
-            f"y has {labels.shape[0]} labels for {n_samples} trajectories; "
-            f"pass one segment label per row of X."
-        )
-    if labels.dtype.kind not in "iub":
-        if labels.dtype.kind == "f" and np.all(np.isfinite(labels)) and np.all(labels == np.round(labels)):
-            labels = labels.astype(int)
-        else:
-            raise ValueError(
-                f"y must hold integer segment labels (-1 for outliers), got "
-                f"dtype {labels.dtype}."
-            )
-    labels = labels.astype(int)
-    if np.any(labels < -1):
-        raise ValueError("Segment labels must be >= 0, or -1 for outliers.")
-    return labels
+    Subspaces that contain a row all put it at a rounding-error distance,
+    whose order depends on how many rows share the matrix product.
+    """
+    scale = np.linalg.norm(X, axis=1, keepdims=True)
+    tied = distances <= distances.min(axis=1, keepdims=True) + _ROUNDING * scale
+    return tied.argmax(axis=1)

@@ -82,3 +82,35 @@ def rank_from_singular_values(s, shape, *, method="lsa", kappa=1e-6, max_rank=No
     rounding = s[0] * max(shape) * np.finfo(float).eps
     rank = int(np.count_nonzero(s > max(omega * np.median(s), rounding)))
     return int(np.clip(rank, 1, limit))
+
+
+# Dimension of a rigid part's motion subspace under an affine camera.
+RIGID_DIM = 4
+
+
+def motion_dimension(rows, *, min_dim=RIGID_DIM, max_dim=10):
+    """Dimension of the motion subspace spanned by one part's trajectories.
+
+    The Gavish-Donoho rank of ``rows`` (structure above the noise), kept
+    within ``[min_dim, max_dim]`` and below the number of rows (a subspace
+    fitted to ``m`` rows must leave them a residual to check): 4 for a rigid
+    part, up to ``3K + 1`` for a part deforming with ``K`` key shapes.
+
+    Parameters
+    ----------
+    rows : ndarray of shape (n_rows, n_features)
+    min_dim : int, default=4
+        Smallest dimension returned, whatever the rows show (a thin rigid
+        part can look 3-dimensional under noise and still moves in 4),
+        unless the rows have fewer columns.
+    max_dim : int, default=10
+        Largest dimension returned.
+
+    Returns
+    -------
+    dim : int
+    """
+    s = np.linalg.svd(rows, compute_uv=False)
+    seen = rank_from_singular_values(s, rows.shape, method="noise")
+    n_features = rows.shape[1]
+    return int(max(min(min_dim, n_features), min(seen, max_dim, rows.shape[0] - 1, n_features)))

@@ -28,12 +28,17 @@ def validate_trajectories(estimator, X, *, reset=True):
     X = validate_data(
         estimator, X, dtype=[np.float64, np.float32], ensure_min_samples=2, reset=reset
     )
+    check_even_columns(X)
+    return X.astype(np.float64, copy=False)
+
+
+def check_even_columns(X, *, what="X", hint=""):
+    """Trajectories need an (x, y) pair of columns per frame."""
     if X.shape[1] % 2:
         raise ValueError(
-            f"X has {X.shape[1]} columns; trajectories need an x and a y per "
-            f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number."
+            f"{what} has {X.shape[1]} columns; trajectories need an x and a y per "
+            f"frame (columns x_1, y_1, x_2, y_2, ...), so an even number.{hint}"
         )
-    return X.astype(np.float64, copy=False)
 
 
 def check_n_clusters(n_clusters, n_samples):

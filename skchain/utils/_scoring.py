@@ -1,0 +1,88 @@
+"""``score(X, y=None)`` for the estimators that model rows by subspaces.
+
+With ground truth ``y`` the score is the segmentation accuracy. Without it,
+a fit is judged by how close the rows of ``X`` lie to the fitted subspaces,
+against how many parameters those subspaces cost, so that
+``GridSearchCV(estimator, grid)`` with no ``scoring`` prefers a model that
+explains held-out trajectories with few parts.
+"""
+
+import numpy as np
+
+from ..metrics import segmentation_accuracy
+
+# Residuals below this fraction of the rows' size are rounding error: a
+# noise-free fit must not score infinitely well.
+_ROUNDING = 1e-10
+
+
+def subspace_model_score(distances, codims, n_params, n_fit, scale):
+    """Mean log-likelihood of rows near subspaces, minus a BIC penalty.
+
+    A row at distance ``r`` from a subspace of codimension ``c`` (the
+    dimensions left for noise) scores ``-(c / 2) * log(r**2 / c)``, the
+    Gaussian log-likelihood of its residual at its own best noise level,
+    up to a constant: halving the residual adds ``c * log 2`` whatever the
+    scale of the data, and one far outlier costs only a logarithm. The
+    penalty is the Bayesian information criterion of the fitted model,
+    ``n_params * log(n_fit) / (2 * n_fit)`` per training row.
+
+    Parameters
+    ----------
+    distances : ndarray of shape (n_samples,)
+        Distance of each row to its subspace.
+    codims : ndarray of shape (n_samples,)
+        Codimension of that subspace.
+    n_params : int
+        Free parameters of all the subspaces (a ``d``-dimensional linear
+        subspace of ``R^D`` has ``d * (D - d)``; an affine one ``D - d``
+        more).
+    n_fit : int
+        Rows the model was fitted on.
+    scale : float
+        Typical norm of a row, to set the rounding floor.
+
+    Returns
+    -------
+    score : float
+        Greater is better.
+    """
+    codims = np.maximum(np.asarray(codims, dtype=float), 1.0)
+    floor = (_ROUNDING * max(scale, np.finfo(float).tiny)) ** 2
+    fit = -0.5 * codims * np.log(np.asarray(distances) ** 2 / codims + floor)
+    penalty = 0.5 * n_params * np.log(max(n_fit, 2)) / max(n_fit, 2)
+    return float(np.mean(fit) - penalty)
+
+
+class SubspaceScoreMixin:
+    """``score`` from ``_subspace_fit(X)``: (distances, codims, n_params, n_fit, scale)."""
+
+    def score(self, X, y=None):
+        """How well the fitted model explains the rows of ``X``.
+
+        - With ``y`` (true segment labels, -1 for outliers): the
+          segmentation accuracy of :meth:`predict`,
+          :func:`skchain.metrics.segmentation_accuracy`.
+        - Without: the mean log-likelihood of the rows' residuals to their
+          nearest fitted subspace minus the Bayesian information criterion
+          penalty for the subspaces' parameters
+          (:func:`~skchain.utils._scoring.subspace_model_score`): it rises
+          as held-out rows fit better and falls with every part added.
+
+        Greater is better in both cases, as
+        :class:`~sklearn.model_selection.GridSearchCV` expects.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+            Rows of the scene the model was fitted on.
+        y : array-like of shape (n_samples,), default=None
+            True segment labels.
+
+        Returns
+        -------
+        score : float
+        """
+        if y is not None:
+            return segmentation_accuracy(y, self.predict(X))
+        return subspace_model_score(*self._subspace_fit(X))
