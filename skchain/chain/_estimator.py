@@ -25,6 +25,10 @@ from ._trees import grow_chains, proximity_graph, split_threshold
 # shapes spans up to 3K + 1), as SubspaceRANSAC's max_dim.
 _MAX_PART_DIM = 10
 
+# A trajectory of a part lies within this many of the part's root-mean-square
+# residuals of its subspace (as SubspaceRANSAC's 2.5 medians).
+_OUTLIER_RMS = 2.5
+
 # Relative size of rounding errors in a residual, as a floor on thresholds.
 _ROUNDING = 1e-9
 
@@ -139,9 +143,11 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     threshold_ : float
         The splitting threshold used.
     residual_thresholds_ : ndarray of shape (n_segments,)
-        Per part, the largest distance of its training trajectories to its
-        subspace: :meth:`predict` calls a trajectory farther than that from
-        its nearest part an outlier.
+        Per part, the largest distance to its subspace of a trajectory that
+        belongs to it: 2.5 times its trajectories' root-mean-square residual
+        (corrected for the dimensions fitted), or the farthest of them if
+        farther. :meth:`predict` calls a trajectory beyond its nearest
+        part's threshold an outlier.
     image_origin_ : ndarray of shape (2,)
         The image point moved to the origin before the chain stage.
     segmenter_, outlier_rejector_ : estimator or None
@@ -310,14 +316,22 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         return self.part_dim
 
     def _training_residuals(self, centred, labels):
-        """Per part, the largest distance of its own trajectories to its subspace."""
+        """Per part, how far from its subspace a trajectory of it may lie.
+
+        ``_OUTLIER_RMS`` times the part's root-mean-square residual,
+        corrected for the dimensions fitted to its own rows (a held-out row
+        lies farther than the rows the subspace was fitted to), and never
+        less than the farthest training trajectory.
+        """
         scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
         thresholds = []
         for segment, basis in zip(self.segments_, self.subspaces_):
             own = distances_to_subspaces(centred[labels == segment], [basis])[:, 0]
+            rms = np.sqrt(np.sum(own**2) / max(own.size - basis.shape[1], 1))
             # A margin over rounding: the farthest training trajectory must stay
             # in, however the rows of a later predict are batched.
-            thresholds.append(float(own.max()) * (1 + 1e-6) + _ROUNDING * scale)
+            farthest = float(own.max()) * (1 + 1e-6)
+            thresholds.append(max(_OUTLIER_RMS * rms, farthest) + _ROUNDING * scale)
         return np.array(thresholds)
 
     def _trajectories(self, X):
@@ -334,8 +348,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         """Part of each trajectory: its nearest motion subspace, -1 if too far from all.
 
         A trajectory is an outlier (-1) when it lies farther from its
-        nearest part's subspace than any training trajectory of that part
-        (``residual_thresholds_``). With ``segmenter="precomputed"`` the
+        nearest part's subspace than that part's ``residual_thresholds_``. With ``segmenter="precomputed"`` the
         parts are read from the segment column of ``X``; parts the fit did
         not keep become -1.
 

@@ -8,6 +8,7 @@ from sklearn.utils._param_validation import Interval
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces, subspace_basis
+from ..utils._scoring import SubspaceScoreMixin
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters, validate_trajectories
 from ._refinement import MAD_TO_SIGMA
@@ -158,7 +159,7 @@ def total_residual(X, labels, n_clusters, dim):
     return total
 
 
-class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
+class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     """Segment trajectories into the rigid parts of articulated objects.
 
     Linked parts' motion subspaces intersect, so the angle neighbours of
@@ -388,6 +389,23 @@ class ArticulatedMotionClustering(ClusterMixin, BaseEstimator):
         labels : ndarray of shape (n_trajectories,)
         """
         return self.subspace_distances(X).argmin(axis=1)
+
+    def _subspace_fit(self, X):
+        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = X.astype(np.float64, copy=False)
+        distances = distances_to_subspaces(X, self.subspaces_)
+        nearest = distances.argmin(axis=1)
+        n_features = X.shape[1]
+        dims = np.array([basis.shape[1] for basis in self.subspaces_])
+        n_params = int(np.sum(dims * (n_features - dims)))
+        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", X, X))))
+        return (
+            distances[np.arange(len(nearest)), nearest],
+            n_features - dims[nearest],
+            n_params,
+            self.labels_.size,
+            scale,
+        )
 
 
 def _check_neighborhoods(neighborhoods):

@@ -90,9 +90,10 @@ def feature_names_with_segment(estimator, input_features, *, has_column):
     """Output feature names: the input's, ending with ``"segment"``.
 
     When the input already ends with the segment column (``has_column``),
-    the names are unchanged; otherwise ``"segment"`` is appended.
+    that last name becomes ``"segment"``; otherwise ``"segment"`` is
+    appended.
     """
-    names = _check_feature_names_in(estimator, input_features)
+    names = list(_check_feature_names_in(estimator, input_features))
     if has_column:
-        return np.asarray(names, dtype=object)
+        names = names[:-1]
     return np.asarray([*names, SEGMENT_COLUMN], dtype=object)
