@@ -152,3 +152,25 @@ def test_n_jobs_does_not_change_the_segmentation():
     serial = LocalSubspaceClustering(3, random_state=0, n_jobs=1).fit(X)
     parallel = LocalSubspaceClustering(3, random_state=0, n_jobs=2).fit(X)
     np.testing.assert_array_equal(serial.labels_, parallel.labels_)
+
+
+@pytest.mark.parametrize("n_motions", [2, 4, 7])
+def test_auto_number_of_rigid_motions(n_motions):
+    X = make_rigid_motions(n_motions, noise=1.0, random_state=8)[0]
+    model = LocalSubspaceClustering("auto", max_clusters=10, random_state=0).fit(X)
+    assert model.n_clusters_ == n_motions
+    assert model.labels_.max() == n_motions - 1
+
+
+def test_auto_number_of_articulated_parts():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    segmenter = ArticulatedMotionClustering("auto", random_state=0).fit(scene.X)
+    assert segmenter.n_clusters_ == 5
+    model = KinematicChainEstimator("auto", random_state=0).fit(scene.X)
+    assert model.segments_.size == 5
+    assert make_chain_scorer(scene.chains, "exact")(model, scene.X, scene.labels) == 1.0
+
+
+def test_fixed_number_is_recorded_too():
+    X = make_rigid_motions(3, noise=1.0, random_state=0)[0]
+    assert LocalSubspaceClustering(3, random_state=0).fit(X).n_clusters_ == 3

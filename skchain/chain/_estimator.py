@@ -77,9 +77,11 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
 
     Parameters
     ----------
-    n_clusters : int, default=None
-        Number of parts, passed to the default segmenter. Required unless
-        ``segmenter`` is given.
+    n_clusters : int, "auto" or None, default=None
+        Number of parts, passed to the default segmenter; ``"auto"`` lets
+        it choose (see
+        :class:`~skchain.cluster.ArticulatedMotionClustering`). Required
+        unless ``segmenter`` is given.
     segmenter : estimator, "precomputed" or None, default=None
         A clusterer with ``fit`` and ``labels_``; cloned. ``None`` uses
         :class:`~skchain.cluster.ArticulatedMotionClustering` ``(n_clusters,
@@ -187,7 +189,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     """
 
     _parameter_constraints: dict = {
-        "n_clusters": [Interval(Integral, 1, None, closed="left"), None],
+        "n_clusters": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"}), None],
         "segmenter": [HasMethods(["fit"]), StrOptions({"precomputed"}), None],
         "outlier_rejector": [HasMethods(["fit"]), StrOptions({"passthrough"}), None],
         "threshold": [Interval(Real, 0, None, closed="neither"), StrOptions({"auto"})],

@@ -4,13 +4,14 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
-from sklearn.utils._param_validation import Interval
+from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces, subspace_basis
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters, validate_trajectories
+from ._n_clusters import residual_n_clusters
 from ._refinement import MAD_TO_SIGMA
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
@@ -148,6 +149,12 @@ def _reseed_starved(X, labels, distances, n_clusters, dim):
     return labels
 
 
+def _refit_segments(X, labels, n_clusters, dim, max_iter=10):
+    """A few rounds of k-subspaces and the residual left: a candidate's cost."""
+    labels, _ = k_subspaces(X, labels, n_clusters, dim, max_iter=max_iter)
+    return labels, total_residual(X, labels, n_clusters, dim)
+
+
 def total_residual(X, labels, n_clusters, dim):
     """Sum of squared distances of the rows to their segment's fitted subspace."""
     total = 0.0
@@ -194,8 +201,16 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
 
     Parameters
     ----------
-    n_clusters : int, default=2
-        Number of parts.
+    n_clusters : int or "auto", default=2
+        Number of parts. ``"auto"`` chooses it between 2 and
+        ``max_clusters``: every candidate clusters the first ensemble
+        member's affinity and refines it by k-subspaces, and the number with
+        the smallest penalised residual wins
+        (:func:`~skchain.cluster.residual_n_clusters`). Linked parts'
+        affinities show no eigengap, so the spectrum cannot tell.
+    max_clusters : int, default=15
+        Largest number of parts ``n_clusters="auto"`` considers (capped so
+        that every part can have ``subspace_dim + 2`` trajectories).
     neighborhoods : sequence of (int, float) pairs, \
             default=((10, 3.0), (12, 3.0), (15, 3.0), (15, 2.0), (20, 3.0))
         The ensemble: image neighbours of each local model and affinity
@@ -224,6 +239,8 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     ----------
     labels_ : ndarray of shape (n_samples,)
         Part of each trajectory, -1 for outliers.
+    n_clusters_ : int
+        Number of parts found (``n_clusters`` unless it is ``"auto"``).
     outlier_scores_ : ndarray of shape (n_samples,)
         The outlier score of each trajectory (about 1 for inliers).
     affinity_matrix_ : ndarray of shape (n_inliers, n_inliers)
@@ -250,7 +267,8 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     """
 
     _parameter_constraints: dict = {
-        "n_clusters": [Interval(Integral, 1, None, closed="left")],
+        "n_clusters": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
+        "max_clusters": [Interval(Integral, 2, None, closed="left")],
         "neighborhoods": ["array-like"],
         "subspace_dim": [Interval(Integral, 1, None, closed="left")],
         "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
@@ -265,6 +283,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         self,
         n_clusters=2,
         *,
+        max_clusters=15,
         neighborhoods=DEFAULT_NEIGHBORHOODS,
         subspace_dim=4,
         affinity_neighbors=25,
@@ -275,6 +294,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         random_state=None,
     ):
         self.n_clusters = n_clusters
+        self.max_clusters = max_clusters
         self.neighborhoods = neighborhoods
         self.subspace_dim = subspace_dim
         self.affinity_neighbors = affinity_neighbors
@@ -300,7 +320,9 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         """
         X = validate_trajectories(self, X)
         n_samples = X.shape[0]
-        check_n_clusters(self.n_clusters, n_samples)
+        auto = self.n_clusters == "auto"
+        if not auto:
+            check_n_clusters(self.n_clusters, n_samples)
         neighborhoods = _check_neighborhoods(self.neighborhoods)
         dim = min(self.subspace_dim, X.shape[1])
         with serial_if_small(n_samples):
@@ -309,52 +331,78 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
                 X, all_distances, min(self.outlier_neighbors, n_samples - 1), dim
             )
             inliers = self._inliers(self.outlier_scores_)
-            if np.count_nonzero(inliers) < self.n_clusters:
-                raise ValueError(
-                    f"Only {np.count_nonzero(inliers)} trajectories pass the outlier "
-                    f"test, fewer than n_clusters={self.n_clusters}; raise "
-                    f"outlier_threshold or set it to None."
-                )
-            if np.count_nonzero(inliers) < self.n_clusters * (dim + 2):
-                raise ValueError(
-                    f"{np.count_nonzero(inliers)} trajectories for {self.n_clusters} "
-                    f"parts: each part needs at least {dim + 2} to fit and check its "
-                    f"{dim}-dimensional subspace. Track more points or ask for fewer "
-                    f"parts."
-                )
+            n_inliers = int(np.count_nonzero(inliers))
             X_in = X[inliers]
             image_distances = all_distances[np.ix_(inliers, inliers)]
-            best = None
-            for n_neighbors, scale in neighborhoods:
-                n_neighbors = min(n_neighbors, X_in.shape[0] - 1)
-                affinity = keep_strongest(
+
+            def member_affinity(n_neighbors, scale):
+                n_neighbors = min(n_neighbors, n_inliers - 1)
+                return keep_strongest(
                     residual_affinity(X_in, image_distances, n_neighbors, dim, scale),
                     self.affinity_neighbors,
                 )
+
+            first = None
+            if auto:
+                if n_inliers < 2 * (dim + 2):
+                    raise ValueError(
+                        f"{n_inliers} trajectories pass the outlier test: choosing "
+                        f"the number of parts needs at least {2 * (dim + 2)} "
+                        f"(two parts of {dim + 2}). Track more points."
+                    )
+                first = member_affinity(*neighborhoods[0])
+                self.n_clusters_ = residual_n_clusters(
+                    X_in, first, self.max_clusters, dim,
+                    fit_segments=lambda rows, labels, k: _refit_segments(rows, labels, k, dim),
+                    random_state=self.random_state,
+                )
+            else:
+                self.n_clusters_ = self.n_clusters
+            self._check_enough_inliers(n_inliers, dim)
+            best = None
+            for member, (n_neighbors, scale) in enumerate(neighborhoods):
+                affinity = first if member == 0 and first is not None else member_affinity(
+                    n_neighbors, scale
+                )
                 labels = assign_labels(
-                    spectral_embedding(affinity, self.n_clusters),
-                    self.n_clusters,
+                    spectral_embedding(affinity, self.n_clusters_),
+                    self.n_clusters_,
                     n_init=self.n_init,
                     random_state=self.random_state,
                 )
                 labels, plain_iter = k_subspaces(
-                    X_in, labels, self.n_clusters, dim, max_iter=self.max_iter
+                    X_in, labels, self.n_clusters_, dim, max_iter=self.max_iter
                 )
                 labels, loo_iter = k_subspaces(
-                    X_in, labels, self.n_clusters, dim, max_iter=self.max_iter, leave_one_out=True
+                    X_in, labels, self.n_clusters_, dim, max_iter=self.max_iter, leave_one_out=True
                 )
-                cost = total_residual(X_in, labels, self.n_clusters, dim)
+                cost = total_residual(X_in, labels, self.n_clusters_, dim)
                 if best is None or cost < best[0]:
-                    best = (cost, labels, affinity, (n_neighbors, scale), plain_iter + loo_iter)
+                    neighborhood = (min(n_neighbors, n_inliers - 1), scale)
+                    best = (cost, labels, affinity, neighborhood, plain_iter + loo_iter)
         self.residual_, labels, self.affinity_matrix_, self.neighborhood_, self.n_iter_ = best
         self.labels_ = np.full(n_samples, -1)
         self.labels_[inliers] = labels
         self.subspaces_ = [
             subspace_basis(X[self.labels_ == k], min(dim, np.count_nonzero(self.labels_ == k)))
             if np.any(self.labels_ == k) else np.zeros((X.shape[1], 0))
-            for k in range(self.n_clusters)
+            for k in range(self.n_clusters_)
         ]
         return self
+
+    def _check_enough_inliers(self, n_inliers, dim):
+        if n_inliers < self.n_clusters_:
+            raise ValueError(
+                f"Only {n_inliers} trajectories pass the outlier test, fewer than "
+                f"n_clusters={self.n_clusters_}; raise outlier_threshold or set it "
+                f"to None."
+            )
+        if n_inliers < self.n_clusters_ * (dim + 2):
+            raise ValueError(
+                f"{n_inliers} trajectories for {self.n_clusters_} parts: each part "
+                f"needs at least {dim + 2} to fit and check its {dim}-dimensional "
+                f"subspace. Track more points or ask for fewer parts."
+            )
 
     def _inliers(self, scores):
         if self.outlier_threshold is None:

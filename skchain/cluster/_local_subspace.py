@@ -14,6 +14,7 @@ from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import feature_names_with_segment, with_segment_column
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters
+from ._n_clusters import eigengap_n_clusters
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
@@ -41,8 +42,14 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
 
     Parameters
     ----------
-    n_clusters : int, default=2
-        Number of segments (motions).
+    n_clusters : int or "auto", default=2
+        Number of segments (motions). ``"auto"`` takes the largest relative
+        eigengap of the affinity's normalised Laplacian, between 2 and
+        ``max_clusters`` (:func:`~skchain.cluster.eigengap_n_clusters`),
+        the affinity built with ``rank="noise"`` when ``rank="sum"`` (which
+        needs the number), then segments with that number as usual.
+    max_clusters : int, default=8
+        Largest number of segments ``n_clusters="auto"`` considers.
     n_neighbors : int, default=8
         Neighbours, besides the row itself, used to fit its local subspace;
         must exceed ``local_dim`` for the fit to mean anything. Lowered to
@@ -108,6 +115,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
     ----------
     labels_ : ndarray of shape (n_samples,)
         Segment of each training row.
+    n_clusters_ : int
+        Number of segments (``n_clusters`` unless it is ``"auto"``).
     affinity_matrix_ : ndarray of shape (n_samples, n_samples)
         The Local Subspace Affinity between training rows.
     rank_ : int
@@ -169,7 +178,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
     """
 
     _parameter_constraints: dict = {
-        "n_clusters": [Interval(Integral, 1, None, closed="left")],
+        "n_clusters": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
+        "max_clusters": [Interval(Integral, 2, None, closed="left")],
         "n_neighbors": [Interval(Integral, 1, None, closed="left")],
         "local_dim": [Interval(Integral, 1, None, closed="left")],
         "rank": [
@@ -192,6 +202,7 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         self,
         n_clusters=2,
         *,
+        max_clusters=8,
         n_neighbors=8,
         local_dim=4,
         rank="sum",
@@ -207,6 +218,7 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         n_jobs=None,
     ):
         self.n_clusters = n_clusters
+        self.max_clusters = max_clusters
         self.n_neighbors = n_neighbors
         self.local_dim = local_dim
         self.rank = rank
@@ -240,16 +252,27 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
         X = X.astype(np.float64, copy=False)
         n_samples = X.shape[0]
-        check_n_clusters(self.n_clusters, n_samples)
+        auto = self.n_clusters == "auto"
+        if not auto:
+            check_n_clusters(self.n_clusters, n_samples)
         with serial_if_small(n_samples):
-            sphere = self._sphere_embedding(X)
-            local_bases = self._local_subspaces(sphere)
-            affinity = subspace_affinity(local_bases) ** self.gamma
-            self.affinity_matrix_ = keep_strongest(affinity, self.affinity_neighbors)
-            embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters)
+            U, singular_values, _ = np.linalg.svd(X, full_matrices=False)
+            if auto:
+                # The number of motions from an affinity that does not need
+                # it: "sum" (4 per motion) becomes the noise-based rank.
+                rank = "noise" if self.rank == "sum" else self.rank
+                self.affinity_matrix_ = self._affinity(U, singular_values, X.shape, rank, None)
+                self.n_clusters_ = eigengap_n_clusters(self.affinity_matrix_, self.max_clusters)
+            else:
+                self.n_clusters_ = self.n_clusters
+            if not auto or self.rank == "sum":
+                self.affinity_matrix_ = self._affinity(
+                    U, singular_values, X.shape, self.rank, self.n_clusters_
+                )
+            embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters_)
             labels = assign_labels(
                 embedding,
-                self.n_clusters,
+                self.n_clusters_,
                 method=self.assign_labels,
                 n_init=self.n_init,
                 random_state=self.random_state,
@@ -258,28 +281,30 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
                 labels, _ = refine_labels(
                     X,
                     labels,
-                    self.n_clusters,
+                    self.n_clusters_,
                     self.segment_dim,
                     mode=self.refine,
                     ratio=self.refine_ratio,
                 )
             self.labels_ = labels
             self.segment_means_, self.subspaces_ = fit_segments(
-                X, labels, self.n_clusters, self.segment_dim
+                X, labels, self.n_clusters_, self.segment_dim
             )
         return self
 
-    def _sphere_embedding(self, X):
+    def _affinity(self, U, singular_values, shape, rank, n_clusters):
+        """Local Subspace Affinity of the rows, projected to ``rank`` dimensions."""
+        sphere = self._sphere_embedding(U, singular_values, shape, rank, n_clusters)
+        local_bases = self._local_subspaces(sphere)
+        affinity = subspace_affinity(local_bases) ** self.gamma
+        return keep_strongest(affinity, self.affinity_neighbors)
+
+    def _sphere_embedding(self, U, s, shape, rank, n_clusters):
         """Rows of the rank-K left singular vectors, on the unit sphere."""
-        U, s, _ = np.linalg.svd(X, full_matrices=False)
-        if isinstance(self.rank, str) and self.rank != "sum":
-            rank = rank_from_singular_values(
-                s, X.shape, method=self.rank, kappa=self.rank_kappa
-            )
-        elif self.rank == "sum":
-            rank = self.local_dim * self.n_clusters
-        else:
-            rank = self.rank
+        if rank == "sum":
+            rank = self.local_dim * n_clusters
+        elif isinstance(rank, str):
+            rank = rank_from_singular_values(s, shape, method=rank, kappa=self.rank_kappa)
         # Directions with zero singular value carry no data.
         numerical_rank = max(1, int(np.count_nonzero(s > s[0] * 1e-12)))
         self.rank_ = int(min(rank, numerical_rank))

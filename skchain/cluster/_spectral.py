@@ -26,12 +26,36 @@ def spectral_embedding(affinity, n_components):
     -------
     embedding : ndarray of shape (n_samples, n_components)
     """
+    _, vectors = leading_eigenvectors(affinity, n_components)
+    return normalize_rows(vectors)
+
+
+def leading_eigenvectors(affinity, n_components):
+    """Largest eigenvalues of ``D^-1/2 A D^-1/2`` and their eigenvectors, descending.
+
+    A row of zero degree (no affinity to anything) gets a zero row.
+
+    Parameters
+    ----------
+    affinity : ndarray of shape (n_samples, n_samples)
+    n_components : int
+
+    Returns
+    -------
+    values : ndarray of shape (n_components,)
+    vectors : ndarray of shape (n_samples, n_components)
+    """
     degree = affinity.sum(axis=1)
-    inv_sqrt = 1.0 / np.sqrt(degree)
+    inv_sqrt = np.divide(1.0, np.sqrt(degree), out=np.zeros_like(degree), where=degree > 0)
     normalized = affinity * inv_sqrt[:, None] * inv_sqrt[None, :]
     n = normalized.shape[0]
-    _, vectors = eigh(normalized, subset_by_index=[n - n_components, n - 1])
-    vectors = vectors[:, ::-1]
+    n_components = min(n_components, n)
+    values, vectors = eigh(normalized, subset_by_index=[n - n_components, n - 1])
+    return values[::-1], vectors[:, ::-1]
+
+
+def normalize_rows(vectors):
+    """Rows scaled to unit length (zero rows stay zero)."""
     norms = np.linalg.norm(vectors, axis=1, keepdims=True)
     return np.divide(vectors, norms, out=np.zeros_like(vectors), where=norms > 0)
 
