@@ -62,6 +62,18 @@ def _print_chains(model, names):
             )
 
 
+def _number_of_parts(text):
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}")
+    return value
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="skchain", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
     parser.add_argument(
@@ -69,8 +81,9 @@ def main(argv=None):
         help="trajectories (.npy, .csv) or a Hopkins 155 sequence folder; default: a built-in scene",
     )
     parser.add_argument(
-        "-k", "--n-clusters", type=int,
-        help="number of parts (default: the truth for the built-in scene and Hopkins)",
+        "-k", "--n-clusters", type=_number_of_parts,
+        help="number of parts, or 'auto' to choose it (default: the truth for the "
+        "built-in scene and Hopkins, else auto)",
     )
     parser.add_argument("--segment-only", action="store_true", help="only segment the tracks into motions")
     parser.add_argument("--random-state", type=int, default=0)
@@ -83,9 +96,7 @@ def main(argv=None):
             X, truth, name, names = _builtin(args.random_state)
         else:
             X, truth, name, names = _load(args.input)
-        n_clusters = args.n_clusters or (int(truth.max()) + 1 if truth is not None else None)
-        if n_clusters is None:
-            raise ValueError("pass the number of parts with --n-clusters")
+        n_clusters = args.n_clusters or (int(truth.max()) + 1 if truth is not None else "auto")
         start = time.perf_counter()
         if args.segment_only:
             model = LocalSubspaceClustering(n_clusters, random_state=args.random_state).fit(X)
@@ -101,9 +112,11 @@ def main(argv=None):
         return 2
 
     print(f"skchain {__version__}: {name}")
-    print(f"{X.shape[0]} trajectories over {X.shape[1] // 2} frames, {n_clusters} parts, {seconds:.2f} s")
+    n_parts = model.n_clusters_ if args.segment_only else model.segments_.size
+    chosen = " (chosen)" if n_clusters == "auto" else ""
+    print(f"{X.shape[0]} trajectories over {X.shape[1] // 2} frames, {n_parts} parts{chosen}, {seconds:.2f} s")
     if args.segment_only:
-        for k, size in enumerate(np.bincount(model.labels_, minlength=n_clusters)):
+        for k, size in enumerate(np.bincount(model.labels_, minlength=n_parts)):
             print(f"  motion {k}: {size} trajectories")
     else:
         # Fitted labels are numbered arbitrarily: name them after the true

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from skchain.__main__ import main
 from skchain.datasets import make_articulated, make_rigid_motions
@@ -38,11 +39,24 @@ def test_own_file_chain(tmp_path, capsys):
     assert "1 chain(s) over 5 parts" in out and out.count(" - ") == 4
 
 
+def test_number_of_parts_chosen_when_not_given(tmp_path, capsys):
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    np.save(tmp_path / "arm.npy", scene.X)
+    assert main([str(tmp_path / "arm.npy")]) == 0
+    out = capsys.readouterr().out
+    assert "5 parts (chosen)" in out and "1 chain(s) over 5 parts" in out
+    X, _ = make_rigid_motions(n_motions=3, random_state=0)
+    np.save(tmp_path / "rigid.npy", X)
+    assert main([str(tmp_path / "rigid.npy"), "-k", "auto", "--segment-only"]) == 0
+    assert "3 parts (chosen)" in capsys.readouterr().out
+
+
 def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
     X, _ = make_rigid_motions(n_motions=2, random_state=0)
     np.save(tmp_path / "tracks.npy", X)
-    assert main([str(tmp_path / "tracks.npy")]) == 2
-    assert "--n-clusters" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main([str(tmp_path / "tracks.npy"), "-k", "two"])
+    assert "positive integer or 'auto'" in capsys.readouterr().err
     assert main([str(tmp_path / "missing.npy"), "-k", "2"]) == 2
     assert "No such file" in capsys.readouterr().err
     (tmp_path / "tracks.xyz").write_text("1 2")
