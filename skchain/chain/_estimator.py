@@ -12,7 +12,7 @@ from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
 from ..subspace import distances_to_subspaces
 from ..subspace._rank import RIGID_DIM, motion_dimension
-from ..utils._scoring import SubspaceScoreMixin
+from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
 from ..utils._segment_column import OUTLIER, split_segment_column
 from ..utils._validation import check_even_columns, validate_trajectories
 from ._link_types import axis_statistic
@@ -374,16 +374,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
 
     def _subspace_fit(self, X):
         centred, _ = self._trajectories(X)
-        distances = distances_to_subspaces(centred, self.subspaces_)
-        nearest = distances.argmin(axis=1)
-        n_features = centred.shape[1]
-        dims = np.array([basis.shape[1] for basis in self.subspaces_])
-        n_params = int(np.sum(dims * (n_features - dims)))
         scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
-        return (
-            distances[np.arange(len(nearest)), nearest],
-            n_features - dims[nearest],
-            n_params,
-            self.labels_.size,
-            scale,
+        return nearest_subspace_fit(
+            distances_to_subspaces(centred, self.subspaces_),
+            [basis.shape[1] for basis in self.subspaces_],
+            centred.shape[1], self.labels_.size, scale,
         )

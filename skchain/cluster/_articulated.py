@@ -8,7 +8,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces, subspace_basis
-from ..utils._scoring import SubspaceScoreMixin
+from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters, validate_trajectories
 from ._n_clusters import residual_n_clusters
@@ -441,18 +441,11 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     def _subspace_fit(self, X):
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
         X = X.astype(np.float64, copy=False)
-        distances = distances_to_subspaces(X, self.subspaces_)
-        nearest = distances.argmin(axis=1)
-        n_features = X.shape[1]
-        dims = np.array([basis.shape[1] for basis in self.subspaces_])
-        n_params = int(np.sum(dims * (n_features - dims)))
         scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", X, X))))
-        return (
-            distances[np.arange(len(nearest)), nearest],
-            n_features - dims[nearest],
-            n_params,
-            self.labels_.size,
-            scale,
+        return nearest_subspace_fit(
+            distances_to_subspaces(X, self.subspaces_),
+            [basis.shape[1] for basis in self.subspaces_],
+            X.shape[1], self.labels_.size, scale,
         )
 
 

@@ -7,9 +7,8 @@ forests: an edge is the unordered pair of parts it links.
 """
 
 import numpy as np
-from sklearn.utils.validation import column_or_1d
 
-from ._segmentation import match_labels
+from ._segmentation import check_label_pair, match_labels
 
 CHAIN_METRICS = ("precision", "recall", "f1", "exact", "link_type_accuracy")
 
@@ -151,13 +150,7 @@ def make_chain_scorer(chains_true, metric="f1"):
 
 def _part_matching(labels_true, labels_pred):
     """Predicted part -> true part, from the rows both call inliers."""
-    true = column_or_1d(labels_true, warn=True)
-    pred = column_or_1d(labels_pred, warn=True)
-    if true.shape != pred.shape:
-        raise ValueError(
-            f"labels_true and labels_pred must have the same length, got "
-            f"{true.shape[0]} and {pred.shape[0]}."
-        )
+    true, pred = check_label_pair(labels_true, labels_pred)
     both = (true != -1) & (pred != -1)
     if not both.any():
         return {}

@@ -1,7 +1,8 @@
 """How well the outliers (label -1) were found."""
 
 import numpy as np
-from sklearn.utils.validation import column_or_1d
+
+from ._segmentation import check_label_pair
 
 OUTLIER = -1
 
@@ -92,11 +93,5 @@ def outlier_recall(labels_true, labels_pred):
 
 
 def _outlier_masks(labels_true, labels_pred):
-    true = column_or_1d(labels_true, warn=True)
-    pred = column_or_1d(labels_pred, warn=True)
-    if true.shape != pred.shape:
-        raise ValueError(
-            f"labels_true and labels_pred must have the same length, got "
-            f"{true.shape[0]} and {pred.shape[0]}."
-        )
+    true, pred = check_label_pair(labels_true, labels_pred)
     return true == OUTLIER, pred == OUTLIER

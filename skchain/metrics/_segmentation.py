@@ -85,8 +85,8 @@ def segmentation_accuracy(labels_true, labels_pred):
     return 1.0 - segmentation_error(labels_true, labels_pred)
 
 
-def _best_matching(labels_true, labels_pred):
-    """Contingency table (predicted x true) and its maximum matching."""
+def check_label_pair(labels_true, labels_pred):
+    """Both labellings as 1-D arrays of one length, or a ValueError."""
     true = column_or_1d(labels_true, warn=True)
     pred = column_or_1d(labels_pred, warn=True)
     if true.shape != pred.shape:
@@ -94,6 +94,12 @@ def _best_matching(labels_true, labels_pred):
             f"labels_true and labels_pred must have the same length, got "
             f"{true.shape[0]} and {pred.shape[0]}."
         )
+    return true, pred
+
+
+def _best_matching(labels_true, labels_pred):
+    """Contingency table (predicted x true) and its maximum matching."""
+    true, pred = check_label_pair(labels_true, labels_pred)
     if true.size == 0:
         raise ValueError("labels_true and labels_pred are empty.")
     true_ids, true_idx = np.unique(true, return_inverse=True)

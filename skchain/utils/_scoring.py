@@ -54,8 +54,43 @@ def subspace_model_score(distances, codims, n_params, n_fit, scale):
     return float(np.mean(fit) - penalty)
 
 
+def nearest_subspace_fit(distances, dims, n_features, n_fit, scale, *, affine=False):
+    """The arguments of :func:`subspace_model_score`: each row at its nearest subspace.
+
+    Parameters
+    ----------
+    distances : ndarray of shape (n_samples, n_subspaces)
+        Distance of every row to every fitted subspace.
+    dims : array-like of shape (n_subspaces,)
+        The subspaces' dimensions.
+    n_features : int
+        Dimension ``D`` of the space they live in.
+    n_fit : int
+        Rows the model was fitted on.
+    scale : float
+        Typical norm of a row.
+    affine : bool, default=False
+        Whether the subspaces are affine (each has a point to fit too).
+
+    Returns
+    -------
+    tuple
+        ``(distances, codims, n_params, n_fit, scale)``.
+    """
+    dims = np.asarray(dims, dtype=int)
+    nearest = distances.argmin(axis=1)
+    per_subspace = (dims + 1 if affine else dims) * (n_features - dims)
+    return (
+        distances[np.arange(len(nearest)), nearest],
+        n_features - dims[nearest],
+        int(np.sum(per_subspace)),
+        n_fit,
+        scale,
+    )
+
+
 class SubspaceScoreMixin:
-    """``score`` from ``_subspace_fit(X)``: (distances, codims, n_params, n_fit, scale)."""
+    """``score`` from ``_subspace_fit(X)``, which returns :func:`nearest_subspace_fit`."""
 
     def score(self, X, y=None):
         """How well the fitted model explains the rows of ``X``.
