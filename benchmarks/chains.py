@@ -8,6 +8,8 @@ Prints, over ``--seeds`` random scenes each:
   matching segments to parts), scenes whose link types are all right;
 - the same with the true segmentation given (the chain stage alone);
 - two humans in one scene: scenes with two chains, each exactly right;
+- ten independent parts (each from a scene of its own): scenes split into
+  ten chains of one node, with the automatic threshold and the paper's 0.1;
 - joint positions on the noise-free human: median error, % of the image extent;
 - 10% outlier trajectories: outlier recall and exact chains;
 - ``dancing`` from Hopkins 155 (``--data``): the tree and the proximity table.
@@ -129,6 +131,28 @@ def dancing(path):
             print("     " + " ".join(f"{v:6.4f}" for v in row))
 
 
+def independent_parts(seeds, noise):
+    """Ten parts, each taken from a scene of its own: ten chains of one node."""
+    found = {"auto": 0, 0.1: 0}
+    for seed in seeds:
+        rows, labels = [], []
+        for k in range(10):
+            scene = make_articulated(noise=noise, random_state=1000 * seed + k)
+            rows.append(scene.X[scene.labels == k])
+            labels.append(np.full(len(rows[-1]), k))
+        X, labels = np.vstack(rows), np.concatenate(labels)
+        for threshold in found:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                model = KinematicChainEstimator(
+                    segmenter=GivenLabels(labels), threshold=threshold
+                ).fit(X)
+            found[threshold] += len(model.chains_) == 10
+    n = len(seeds)
+    print(f"  10 independent parts, {noise} px, true segmentation: ten separate chains in "
+          f"{found['auto']}/{n} (threshold auto), {found[0.1]}/{n} (the paper's 0.1 rad)")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
@@ -148,7 +172,11 @@ def main(argv=None):
     print("two humans in one scene")
     sweep("  noise 0.5 px", seeds, n_objects=2, noise=0.5)
     sweep("  noise 0.5 px, true segmentation", seeds, given=True, n_objects=2, noise=0.5)
+    sweep("  1% extent", seeds, n_objects=2, noise=0.01, **extent)
     sweep("  1% extent, true segmentation", seeds, given=True, n_objects=2, noise=0.01, **extent)
+    print("independent parts")
+    independent_parts(seeds, 0.5)
+    independent_parts(seeds, 6.4)
     joint_position_error(seeds)
     outliers(seeds, noise=0.5)
     outliers(seeds, noise=0.01, noise_units="extent")

@@ -14,11 +14,16 @@ from ..subspace import distances_to_subspaces
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
 from ..utils._segment_column import OUTLIER, split_segment_column
-from ..utils._validation import check_even_columns, validate_trajectories
-from ._link_types import axis_statistic
+from ..utils._validation import (
+    check_even_columns,
+    validate_trajectories,
+    warn_degenerate_trajectories,
+)
+from ._link_types import axis_statistic, sharing_cost
 from ._links import link_position
 from ._proximity import center_image, motion_subspaces, proximity_matrices
-from ._trees import grow_chains, proximity_graph, split_threshold
+from ._hull_gap import hull_gap_matrix
+from ._trees import grow_chains, proximity_graph, split_rule
 
 
 # Largest dimension part_dim="auto" gives a part (a non-rigid part of K key
@@ -28,6 +33,11 @@ _MAX_PART_DIM = 10
 # A trajectory of a part lies within this many of the part's root-mean-square
 # residuals of its subspace (as SubspaceRANSAC's 2.5 medians).
 _OUTLIER_RMS = 2.5
+
+# A part whose tracks move (root mean square per coordinate, about their
+# mean position) less than this many times their noise barely moves: pure
+# noise gives 1.
+_STILL_SNR = 1.5
 
 # Relative size of rounding errors in a residual, as a floor on thresholds.
 _ROUNDING = 1e-9
@@ -65,9 +75,12 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
        that do not fit as outliers (``outlier_rejector``);
     3. build the proximity graph of the parts, each edge weighted by the
        smallest principal angle between their motion subspaces (near 0 for
-       linked parts, whose subspaces intersect);
+       linked parts, whose subspaces intersect) and by the gap between
+       their affine hulls in noise units (near 0 when they share a point,
+       :func:`~skchain.chain.hull_gap`);
     4. span it with minimum trees, one per object, refusing links above
-       ``threshold`` (Algorithm 2 of [1]_);
+       ``threshold`` (Algorithm 2 of [1]_ on the angle, or on the hull gap
+       with ``threshold="auto"``);
     5. type every link (an **axis** shares two dimensions, a **joint** one)
        by what sharing a second direction would cost the data
        (:func:`~skchain.chain.axis_statistic`), and locate it by
@@ -100,12 +113,16 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         ``segmenter="precomputed"`` (the column arrives with its outliers
         marked); ``"passthrough"`` keeps every trajectory.
     threshold : float or "auto", default="auto"
-        Largest smallest-angle (radians) of a link; parts farther apart
-        belong to different objects. The paper used 0.1. ``"auto"`` takes
-        3 times the median edge angle of the minimum spanning tree: links
-        sit at the noise floor, unrelated objects well above it. It needs
-        most tree edges to be links: with as many separate objects as
-        links (independent single parts, say) pass a number.
+        A float is the paper's rule: the trees span the smallest angles
+        and a link's angle must stay below ``threshold`` (radians; the
+        paper used 0.1), a scale the user has to know. ``"auto"`` needs
+        none: the trees span the smallest hull gaps
+        (:func:`~skchain.chain.hull_gap`, a ratio of energies free of the
+        scene's scale and noise level) and a link's must stay below 30. On
+        the synthetic person linked parts measure 3-24 and parts of
+        different objects 35 or more, from 0.5 to 6.4 px of noise, where
+        angles of unrelated parts (0.05-0.13 rad at 6.4 px) fall among
+        the links' (0.03-0.07 rad).
     axis_cutoff : float, default=20.0
         A link is an axis when sharing a second direction costs its two
         parts less than ``axis_cutoff`` times the noise energy of one
@@ -132,18 +149,23 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     subspaces_ : list of ndarray of shape (n_features, dim_k)
         Orthonormal basis of each part's motion subspace, in centred image
         coordinates (see :func:`skchain.chain.center_image`).
+    hull_gaps_ : ndarray of shape (n_segments, n_segments)
+        :func:`~skchain.chain.hull_gap` between every pair of parts.
     graph_ : networkx.Graph
         The complete proximity graph: nodes are part labels (attributes
-        ``n_trajectories``, ``dim``), edges carry ``angle`` and
-        ``second_angle``.
+        ``n_trajectories``, ``dim``), edges carry ``angle``,
+        ``second_angle`` and ``hull_gap``.
     chains_ : list of networkx.Graph
         One tree per articulated object, largest first. Nodes as in
         ``graph_``; each edge has ``angle``, ``second_angle``,
-        ``axis_statistic``, ``type`` (``"joint"`` or ``"axis"``), ``position`` (the joint's image
-        trajectory, shape (n_frames, 2)) and, for an axis, ``axis_points``
-        (two points of the axis, shape (2, n_frames, 2)).
+        ``hull_gap``, ``axis_statistic``, ``type`` (``"joint"`` or
+        ``"axis"``), ``position`` (the joint's image trajectory, shape
+        (n_frames, 2)) and, for an axis, ``axis_points`` (two points of the
+        axis, shape (2, n_frames, 2)).
+    split_on_ : {"angle", "hull_gap"}
+        The edge attribute the trees span and ``threshold_`` applies to.
     threshold_ : float
-        The splitting threshold used.
+        The splitting threshold used (30 hull-gap units for ``"auto"``).
     residual_thresholds_ : ndarray of shape (n_segments,)
         Per part, the largest distance to its subspace of a trajectory that
         belongs to it: 2.5 times its trajectories' root-mean-square residual
@@ -255,11 +277,13 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)
         self.residual_thresholds_ = self._training_residuals(centred, labels)
         self.proximity_, self.second_proximity_ = proximity_matrices(self.subspaces_)
+        self.hull_gaps_ = hull_gap_matrix(centred, labels, self.segments_, dims)
         self.graph_ = proximity_graph(
-            self.proximity_, self.second_proximity_, self.segments_, sizes, dims
+            self.proximity_, self.second_proximity_, self.hull_gaps_, self.segments_, sizes, dims
         )
-        self.threshold_ = split_threshold(self.graph_, self.threshold)
-        self.chains_ = grow_chains(self.graph_, self.threshold_)
+        self.split_on_, self.threshold_ = split_rule(self.threshold)
+        self.chains_ = grow_chains(self.graph_, self.threshold_, weight=self.split_on_)
+        self._warn_degenerate_parts(centred, labels)
         index = {int(s): k for k, s in enumerate(self.segments_)}
         for chain in self.chains_:
             for a, b, edge in chain.edges(data=True):
@@ -287,8 +311,10 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                 hint=" Did a SubspaceRANSAC step read y rather than the segment "
                 "column? Set its segments='column'.",
             )
+            warn_degenerate_trajectories(X)
             return X, labels
         X = validate_trajectories(self, X)
+        warn_degenerate_trajectories(X)
         if self.segmenter is None:
             if self.n_clusters is None:
                 raise ValueError(
@@ -316,6 +342,53 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         if self.part_dim == "auto":
             return motion_dimension(rows, max_dim=_MAX_PART_DIM)
         return self.part_dim
+
+    def _warn_degenerate_parts(self, centred, labels):
+        """Warn about parts whose motion says little, and links that mean little.
+
+        A part whose trajectories move less than ``_STILL_SNR`` times their
+        noise barely moves: its subspace is mostly noise. Two linked parts
+        that could share a third direction at a cost below ``axis_cutoff``
+        (:func:`~skchain.chain._link_types.sharing_cost`, the axis test one
+        direction further) move alike: the same motion, or one part barely
+        moving relative to the other.
+        """
+        n_frames = centred.shape[1] // 2
+        still = []
+        for segment, basis in zip(self.segments_, self.subspaces_):
+            rows = centred[labels == segment].reshape(-1, n_frames, 2)
+            motion = np.sqrt(np.mean((rows - rows.mean(axis=1, keepdims=True)) ** 2))
+            residual = distances_to_subspaces(rows.reshape(len(rows), -1), [basis])[:, 0]
+            noise = np.sqrt(np.mean(residual**2) / max(centred.shape[1] - basis.shape[1], 1))
+            if motion <= _STILL_SNR * noise:
+                still.append(int(segment))
+        if still:
+            warnings.warn(
+                f"Part(s) {still} barely move: their tracks move less than "
+                f"{_STILL_SNR:g} times their noise, so their motion subspaces are "
+                f"mostly noise and their links are unreliable.",
+                UserWarning,
+            )
+        index = {int(s): k for k, s in enumerate(self.segments_)}
+        alike = [
+            (a, b)
+            for chain in self.chains_
+            for a, b in chain.edges
+            if sharing_cost(
+                centred[labels == a], centred[labels == b],
+                self.subspaces_[index[a]], self.subspaces_[index[b]], 2,
+            ) < self.axis_cutoff
+        ]
+        if alike:
+            warnings.warn(
+                f"Linked parts {alike} move alike within noise: their motion "
+                f"subspaces could share a third direction at a cost below "
+                f"axis_cutoff (a joint shares one, an axis two). The same motion, "
+                f"a part barely moving relative to the other, or noise too high "
+                f"for their thin directions; they may be one part, and their link "
+                f"types and positions are unreliable.",
+                UserWarning,
+            )
 
     def _training_residuals(self, centred, labels):
         """Per part, how far from its subspace a trajectory of it may lie.

@@ -36,11 +36,29 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b):
     statistic : float
         ``inf`` when a subspace has a single dimension (no second angle).
     """
-    if min(basis_a.shape[1], basis_b.shape[1]) < 2:
+    return sharing_cost(rows_a, rows_b, basis_a, basis_b, 1)
+
+
+def sharing_cost(rows_a, rows_b, basis_a, basis_b, index):
+    """What sharing their ``index``-th principal direction costs two parts, in noise units.
+
+    :func:`axis_statistic` is ``index=1`` (the second direction, shared by
+    an axis); ``index=2`` asks whether the parts share a third one, as two
+    parts with the same motion do and linked parts do not. See
+    :func:`axis_statistic` for the formula.
+
+    Returns
+    -------
+    statistic : float
+        ``inf`` when a subspace has ``index`` dimensions or fewer.
+    """
+    if min(basis_a.shape[1], basis_b.shape[1]) <= index:
         return np.inf
     Y, cosines, Zt = np.linalg.svd(basis_a.T @ basis_b)
-    theta_2 = np.arccos(np.clip(cosines[1], -1.0, 1.0))
-    energy = np.sum((rows_a @ (basis_a @ Y[:, 1])) ** 2) + np.sum((rows_b @ (basis_b @ Zt[1])) ** 2)
+    theta = np.arccos(np.clip(cosines[index], -1.0, 1.0))
+    energy = np.sum((rows_a @ (basis_a @ Y[:, index])) ** 2) + np.sum(
+        (rows_b @ (basis_b @ Zt[index])) ** 2
+    )
     residual = (
         np.sum((rows_a - (rows_a @ basis_a) @ basis_a.T) ** 2)
         + np.sum((rows_b - (rows_b @ basis_b) @ basis_b.T) ** 2)
@@ -56,4 +74,4 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b):
     )
     mean_square = (np.sum(rows_a**2) + np.sum(rows_b**2)) / n_entries
     sigma2 = max(residual / free, _NOISE_FLOOR * mean_square)
-    return float(energy * np.sin(theta_2 / 2) ** 2 / (sigma2 * max(n_features - dim, 1)))
+    return float(energy * np.sin(theta / 2) ** 2 / (sigma2 * max(n_features - dim, 1)))

@@ -1,20 +1,16 @@
 """From a proximity graph to kinematic chains: spanning trees and link types."""
 
 import networkx as nx
-import numpy as np
 
-# With threshold="auto", a spanning-tree edge splits two objects when its
-# angle exceeds this many times the median angle of the tree's edges: links
-# sit at the noise floor, unrelated parts far above it.
-AUTO_SPLIT_RATIO = 3.0
-
-# Angles below this are rounding errors (noise-free data), never a reason to
-# split: no physical pair of distinct motions is that close.
-MIN_SPLIT_ANGLE = 1e-6
+# With threshold="auto", parts whose affine hulls lie farther apart than
+# this (hull_gap, in noise units) are not linked. Measured on the synthetic
+# person (20 seeds, 0.5 and 6.4 px): linked pairs 2.9-24, parts of different
+# objects 35 and more.
+HULL_GAP_CUTOFF = 30.0
 
 
-def proximity_graph(first, second, segments, sizes, dims):
-    """The complete graph of parts, each edge weighted by its minimum angle."""
+def proximity_graph(first, second, gaps, segments, sizes, dims):
+    """The complete graph of parts; edges carry ``angle``, ``second_angle``, ``hull_gap``."""
     graph = nx.Graph()
     for k, label in enumerate(segments):
         graph.add_node(int(label), n_trajectories=int(sizes[k]), dim=int(dims[k]))
@@ -23,22 +19,19 @@ def proximity_graph(first, second, segments, sizes, dims):
             graph.add_edge(
                 int(segments[i]), int(segments[j]),
                 angle=float(first[i, j]), second_angle=float(second[i, j]),
+                hull_gap=float(gaps[i, j]),
             )
     return graph
 
 
-def split_threshold(graph, threshold):
-    """The angle above which a link is refused (Algorithm 2's threshold)."""
-    if threshold != "auto":
-        return float(threshold)
-    tree = nx.minimum_spanning_tree(graph, weight="angle")
-    angles = np.array([a for _, _, a in tree.edges(data="angle")])
-    if angles.size == 0:
-        return np.inf
-    return max(AUTO_SPLIT_RATIO * float(np.median(angles)), MIN_SPLIT_ANGLE)
+def split_rule(threshold):
+    """(edge attribute to span and cut on, cut): the hull gap for "auto", else the angle."""
+    if threshold == "auto":
+        return "hull_gap", HULL_GAP_CUTOFF
+    return "angle", float(threshold)
 
 
-def grow_chains(graph, threshold):
+def grow_chains(graph, threshold, weight="angle"):
     """Algorithm 2 of Yan & Pollefeys: trees grown while links stay below ``threshold``.
 
     A tree grows from the smallest remaining edge by Prim's rule (the
@@ -46,14 +39,15 @@ def grow_chains(graph, threshold):
     parts left over start the next tree. This equals cutting the minimum
     spanning tree at its edges above the threshold: each tree is a
     connected component of the graph of sub-threshold edges, spanned
-    minimally.
+    minimally. ``weight`` is the edge attribute compared: the paper's
+    ``"angle"``, or ``"hull_gap"``.
 
     Returns
     -------
     chains : list of networkx.Graph
         Largest first; a part linked to no other is a tree of one node.
     """
-    tree = nx.minimum_spanning_tree(graph, weight="angle")
-    tree.remove_edges_from([(u, v) for u, v, a in tree.edges(data="angle") if a >= threshold])
+    tree = nx.minimum_spanning_tree(graph, weight=weight)
+    tree.remove_edges_from([(u, v) for u, v, w in tree.edges(data=weight) if w >= threshold])
     chains = [tree.subgraph(c).copy() for c in nx.connected_components(tree)]
     return sorted(chains, key=lambda c: (-c.number_of_nodes(), min(c.nodes)))

@@ -10,7 +10,11 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from ..subspace import distances_to_subspaces, subspace_basis
 from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
 from ..utils._threads import serial_if_small
-from ..utils._validation import check_n_clusters, validate_trajectories
+from ..utils._validation import (
+    check_n_clusters,
+    validate_trajectories,
+    warn_degenerate_trajectories,
+)
 from ._n_clusters import residual_n_clusters
 from ._refinement import MAD_TO_SIGMA
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
@@ -319,6 +323,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         self : object
         """
         X = validate_trajectories(self, X)
+        warn_degenerate_trajectories(X)
         n_samples = X.shape[0]
         auto = self.n_clusters == "auto"
         if not auto:

@@ -1,5 +1,7 @@
 """Input checks shared by the estimators that read X as trajectories."""
 
+import warnings
+
 import numpy as np
 from sklearn.utils.validation import validate_data
 
@@ -47,4 +49,50 @@ def check_n_clusters(n_clusters, n_samples):
         raise ValueError(
             f"n_clusters={n_clusters} exceeds the number of samples "
             f"({n_samples}); lower n_clusters or pass more trajectories."
+        )
+
+
+# Rows moving less than this fraction of the data's size never move: their
+# motion is rounding error.
+_STILL = 1e-9
+
+
+def warn_degenerate_trajectories(X):
+    """Warn about trajectories that carry no motion information, and go on.
+
+    A single frame has no motion at all; a trajectory constant over frames
+    never moves (its only direction is the translation of the image); an
+    exact duplicate counts twice. Each is legal but degenerate, so it gets a
+    ``UserWarning`` that names it, not an error.
+
+    Parameters
+    ----------
+    X : ndarray of shape (n_trajectories, 2 * n_frames)
+        Validated trajectories.
+    """
+    n_frames = X.shape[1] // 2
+    if n_frames == 1:
+        warnings.warn(
+            "X holds a single frame (2 columns): there is no motion, so parts "
+            "are found from static positions alone. Track over several frames.",
+            UserWarning,
+        )
+        return
+    points = X.reshape(X.shape[0], n_frames, 2)
+    motion = np.sqrt(np.mean(np.sum((points - points.mean(axis=1, keepdims=True)) ** 2, axis=2), axis=1))
+    size = max(float(np.sqrt(np.mean(X**2))), np.finfo(float).tiny)
+    still = np.count_nonzero(motion <= _STILL * size)
+    if still:
+        warnings.warn(
+            f"{still} of {X.shape[0]} trajectories never move (the same point in "
+            f"every frame): they carry no motion to segment or link, and a part "
+            f"made of them has a degenerate motion subspace.",
+            UserWarning,
+        )
+    n_unique = np.unique(X, axis=0).shape[0]
+    if n_unique < X.shape[0]:
+        warnings.warn(
+            f"X has {X.shape[0] - n_unique} duplicate trajectories (identical "
+            f"rows): each copy counts as a track of its own.",
+            UserWarning,
         )

@@ -1,0 +1,103 @@
+"""Are two parts linked? The gap between their affine hulls, in noise units.
+
+A point fixed to a rigid part moves as an affine combination of the part's
+trajectories, so a part's trajectories lie (up to noise) on an affine hull:
+their mean plus ``dim - 1`` directions (3 for a rigid part). A joint or an
+axis is a point of both parts, so linked parts' hulls meet. Two unrelated
+parts' hulls, of 3 dimensions each in ``2 * n_frames``, generically miss
+each other, even when their *linear* spans nearly share a direction built
+from rotation columns: the smallest principal angle cannot tell those apart
+at high noise, the gap can.
+"""
+
+import numpy as np
+
+# Noise variance below this fraction of the rows' spread is rounding error.
+_NOISE_FLOOR = 1e-12
+
+
+def _affine_fit(rows, hull_dim):
+    """Mean, ``hull_dim`` directions (columns), residual and total energy of ``rows``."""
+    mean = rows.mean(axis=0)
+    _, s, vt = np.linalg.svd(rows - mean, full_matrices=False)
+    return mean, vt[:hull_dim].T, float(np.sum(s[hull_dim:] ** 2)), float(np.sum(s**2))
+
+
+def hull_gap(rows_a, rows_b, dim_a=4, dim_b=4):
+    """Squared distance between two parts' affine hulls, in units of its noise.
+
+    With ``p = dim - 1`` each part's affine dimension, ``m`` its mean
+    trajectory and ``U`` its ``p`` leading directions,
+
+        T = |g|**2 / (sigma**2 * (1/n_a + 1/n_b) * (D - p_a - p_b)),
+
+    ``g`` the shortest vector from hull ``a`` to hull ``b`` (least squares
+    in ``m_a + U_a u = m_b + U_b v``), ``sigma**2`` the noise variance per
+    coordinate pooled from the two fits' residuals (degrees of freedom
+    ``(n - p - 1)(D - p)`` each), and ``D - p_a - p_b`` the dimension of the
+    complement of both hulls' directions, where ``g`` lives. When the hulls
+    meet, only the noise of the two means separates them and ``T`` is of
+    order 1 to 10; it is a ratio of energies, free of the image's scale and
+    of the noise level.
+
+    The normalisation leaves out the error of the fitted directions on
+    purpose: two unrelated hulls can always be tilted a little to meet far
+    from both parts, which is cheap along a limb's thin, noisy directions;
+    ignoring that makes ``T`` large when the hulls meet only far away,
+    which physical joints do not.
+
+    Parameters
+    ----------
+    rows_a, rows_b : ndarray of shape (n_a, D), (n_b, D)
+        The two parts' trajectories; any common translation of the image
+        gives the same value. Each part needs more than ``dim`` rows.
+    dim_a, dim_b : int, default=4
+        The parts' motion-subspace dimensions (4 for a rigid part).
+
+    Returns
+    -------
+    T : float
+
+    Examples
+    --------
+    >>> from skchain.chain import hull_gap
+    >>> from skchain.datasets import make_articulated
+    >>> scene = make_articulated("human", n_objects=2, noise=2.0, random_state=0)
+    >>> body, head, other_body = (scene.X[scene.labels == k] for k in (0, 1, 10))
+    >>> bool(hull_gap(body, head) < 30 < hull_gap(body, other_body))
+    True
+    """
+    fits = [_affine_fit(np.asarray(rows, dtype=float), dim - 1)
+            for rows, dim in ((rows_a, dim_a), (rows_b, dim_b))]
+    return _gap_statistic(fits[0], fits[1], len(rows_a), len(rows_b), np.shape(rows_a)[1])
+
+
+def hull_gap_matrix(centred, labels, segments, dims):
+    """:func:`hull_gap` between every pair of parts, (n_segments, n_segments)."""
+    fits = [
+        _affine_fit(centred[labels == segment], int(dim) - 1)
+        for segment, dim in zip(segments, dims)
+    ]
+    sizes = [int(np.count_nonzero(labels == segment)) for segment in segments]
+    n_features = centred.shape[1]
+    gaps = np.zeros((len(segments), len(segments)))
+    for i in range(len(segments)):
+        for j in range(i + 1, len(segments)):
+            gaps[i, j] = gaps[j, i] = _gap_statistic(
+                fits[i], fits[j], sizes[i], sizes[j], n_features
+            )
+    return gaps
+
+
+def _gap_statistic(fit_a, fit_b, n_a, n_b, n_features):
+    (mean_a, dirs_a, rss_a, energy_a), (mean_b, dirs_b, rss_b, energy_b) = fit_a, fit_b
+    p_a, p_b = dirs_a.shape[1], dirs_b.shape[1]
+    dof = max(n_a - p_a - 1, 0) * (n_features - p_a) + max(n_b - p_b - 1, 0) * (n_features - p_b)
+    # Noise-free parts leave rounding error as residual: floor the variance
+    # relative to the parts' spread per coordinate.
+    floor = _NOISE_FLOOR * (energy_a + energy_b) / ((n_a + n_b) * n_features)
+    sigma2 = max((rss_a + rss_b) / max(dof, 1), floor, np.finfo(float).tiny)
+    coef, *_ = np.linalg.lstsq(np.hstack([dirs_a, -dirs_b]), mean_b - mean_a, rcond=None)
+    gap = (mean_a + dirs_a @ coef[:p_a]) - (mean_b + dirs_b @ coef[p_a:])
+    complement = max(n_features - p_a - p_b, 1)
+    return float(gap @ gap / (sigma2 * (1 / n_a + 1 / n_b) * complement))
