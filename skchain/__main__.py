@@ -1,41 +1,27 @@
 """Command line: the kinematic chain of tracked feature points.
 
-``python -m skchain`` builds the chain of a built-in synthetic person (10
-parts, 200 tracks over 60 frames, 1 px of noise) and prints it. Give a file
-of trajectories (``.npy`` or ``.csv``, one trajectory per row, columns
-``x_1, y_1, x_2, y_2, ...``) or a Hopkins 155 sequence folder to run on your
-own data; ``--segment-only`` stops after the motion segmentation.
+``skchain demo`` (or ``python -m skchain`` with no argument) builds the
+chain of a built-in synthetic person (10 parts, 200 tracks over 60 frames,
+1 px of noise), prints it and, with matplotlib installed, draws it.
+``skchain fit TRACKS`` does the same for a track file (see
+:func:`skchain.io.read_tracks`: long or wide CSV, ``.npy``, ``.npz``, a
+Hopkins 155 sequence) and writes the labels and chains on request.
 """
 
 import argparse
 import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 from . import KinematicChainEstimator, LocalSubspaceClustering, __version__
-from .datasets import load_hopkins_sequence, make_articulated
+from .datasets import make_articulated
+from .io import read_tracks, write_graphml, write_result
 from .metrics import match_labels, segmentation_error
 
-
-def _load(path):
-    path = Path(path)
-    if not path.exists():
-        raise ValueError(f"No such file or folder: {path}.")
-    if path.is_dir() or path.name.endswith("_truth.mat"):
-        sequence = load_hopkins_sequence(path)
-        return sequence.X, sequence.labels, sequence.name, None
-    if path.suffix == ".npy":
-        return np.load(path), None, path.name, None
-    if path.suffix in (".csv", ".txt"):
-        delimiter = "," if path.suffix == ".csv" else None
-        return np.loadtxt(path, delimiter=delimiter, ndmin=2), None, path.name, None
-    raise ValueError(
-        f"Cannot read {path}: expected a .npy or .csv file of trajectories "
-        f"or a Hopkins 155 sequence folder."
-    )
+COMMANDS = ("demo", "fit")
+DEMO_PICTURE = "skchain_demo.png"
 
 
 def _builtin(random_state):
@@ -44,21 +30,38 @@ def _builtin(random_state):
     return scene.X, scene.labels, name, scene.part_names
 
 
-def _print_chains(model, names):
+def _load(path, complete_only):
+    tracks = read_tracks(path)
+    X, labels = tracks.X, tracks.labels
+    gappy = np.isnan(X).any(axis=1)
+    if gappy.any():
+        if not complete_only:
+            raise ValueError(
+                f"{int(gappy.sum())} of {len(X)} tracks miss frames, which the estimators "
+                f"do not handle yet; pass --complete-only to keep the complete tracks."
+            )
+        X = X[~gappy]
+        labels = None if labels is None else labels[~gappy]
+        if len(X) < 2:
+            raise ValueError("fewer than two tracks are complete; nothing to fit.")
+    return X, labels, tracks.name, None
+
+
+def _print_chains(model, names, say):
     """Print every chain; ``names`` maps fitted labels to part names, or is None."""
 
     def called(label):
         return f"{label} ({names[label]})" if names and label in names else str(label)
 
     outliers = int(np.count_nonzero(model.labels_ < 0))
-    print(f"{len(model.chains_)} chain(s) over {model.segments_.size} parts; {outliers} outlier tracks")
+    say(f"{len(model.chains_)} chain(s) over {model.segments_.size} parts; {outliers} outlier tracks")
     for k, chain in enumerate(model.chains_):
-        print(f"chain {k}: parts {', '.join(called(n) for n in sorted(chain.nodes))}")
+        say(f"chain {k}: parts {', '.join(called(n) for n in sorted(chain.nodes))}")
         for a, b, link in sorted(chain.edges(data=True), key=lambda e: e[2]["angle"]):
             x, y = link["position"][0]
-            print(
+            say(
                 f"  {called(a)} - {called(b)}: {link['type']:5s} angle {link['angle']:.4f} rad, "
-                f"at ({x:.1f}, {y:.1f}) in frame 1"
+                f"hull gap {link['hull_gap']:.1f}, at ({x:.1f}, {y:.1f}) in frame 1"
             )
 
 
@@ -74,50 +77,101 @@ def _number_of_parts(text):
     return value
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="skchain", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
-    parser.add_argument(
-        "input", nargs="?",
-        help="trajectories (.npy, .csv) or a Hopkins 155 sequence folder; default: a built-in scene",
+def _threshold(text):
+    if text == "auto":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number or 'auto', got {text!r}")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number or 'auto', got {text!r}")
+    return value
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="skchain",
+        description="Kinematic chains of articulated objects from 2-D feature tracks.",
     )
-    parser.add_argument(
-        "-k", "--n-clusters", type=_number_of_parts,
-        help="number of parts, or 'auto' to choose it (default: the truth for the "
-        "built-in scene and Hopkins, else auto)",
-    )
-    parser.add_argument("--segment-only", action="store_true", help="only segment the tracks into motions")
-    parser.add_argument("--random-state", type=int, default=0)
-    parser.add_argument("-o", "--output", help="write the labels (-1 for outliers), one per line, to this file")
     parser.add_argument("--version", action="version", version=f"skchain {__version__}")
-    args = parser.parse_args(argv)
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--random-state", type=int, default=0, help="seed (default: 0)")
+    common.add_argument("--quiet", action="store_true", help="print errors only")
+    common.add_argument("--plot", metavar="PNG", help="draw the tracks and chains to this picture (needs matplotlib)")
+
+    demo = commands.add_parser(
+        "demo", parents=[common], help="the chain of a built-in synthetic person",
+        description="Fit the built-in synthetic person, print its chain and draw it "
+        f"(to {DEMO_PICTURE} unless --plot says otherwise; needs matplotlib).",
+    )
+    demo.set_defaults(input=None, n_parts=None, threshold="auto", segment_only=False,
+                      out=None, graphml=None, labels=None, complete_only=False)
+
+    fit = commands.add_parser(
+        "fit", parents=[common], help="the chain of a track file",
+        description="Segment the tracks of a file, reject outliers, build and print the chains.",
+    )
+    fit.add_argument("input", metavar="TRACKS",
+                     help="long CSV (track_id,frame,x,y), wide CSV, .txt, .npy, .npz, or a Hopkins 155 sequence")
+    fit.add_argument("-k", "--n-parts", type=_number_of_parts,
+                     help="number of parts, or 'auto' (default: the truth for Hopkins files, else auto)")
+    fit.add_argument("--threshold", type=_threshold, default="auto",
+                     help="largest smallest-angle of a link in radians, or 'auto' (default)")
+    fit.add_argument("--segment-only", action="store_true", help="only segment the tracks into motions")
+    fit.add_argument("--complete-only", action="store_true", help="drop tracks with missing frames")
+    fit.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")
+    fit.add_argument("--graphml", metavar="FILE", help="write the chains as GraphML")
+    fit.add_argument("-o", "--labels", metavar="TXT", help="write the labels, one per line (-1: outlier)")
+    return parser
+
+
+def main(argv=None):
+    """Run the command line; returns the exit status (0, or 2 for bad input)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv:
+        argv = ["demo"]
+    elif argv[0] not in COMMANDS and not argv[0].startswith("-"):
+        argv = ["fit", *argv]  # skchain TRACKS ..., as before subcommands
+    args = _parser().parse_args(argv)
+    if args.command is None:
+        args = _parser().parse_args(["demo", *argv])
+
+    def say(text):
+        if not args.quiet:
+            print(text)
 
     try:
         if args.input is None:
             X, truth, name, names = _builtin(args.random_state)
         else:
-            X, truth, name, names = _load(args.input)
-        n_clusters = args.n_clusters or (int(truth.max()) + 1 if truth is not None else "auto")
+            X, truth, name, names = _load(args.input, args.complete_only)
+        n_parts = args.n_parts or (int(truth.max()) + 1 if truth is not None else "auto")
         start = time.perf_counter()
-        if args.segment_only:
-            model = LocalSubspaceClustering(n_clusters, random_state=args.random_state).fit(X)
-        else:
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", UserWarning)
-                model = KinematicChainEstimator(n_clusters, random_state=args.random_state).fit(X)
-            for warning in caught:
-                print(f"skchain: warning: {warning.message}", file=sys.stderr)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            if args.segment_only:
+                model = LocalSubspaceClustering(n_parts, random_state=args.random_state).fit(X)
+            else:
+                model = KinematicChainEstimator(
+                    n_parts, threshold=args.threshold, random_state=args.random_state
+                ).fit(X)
+        for message in dict.fromkeys(str(w.message) for w in caught):
+            print(f"skchain: warning: {message}", file=sys.stderr)
         seconds = time.perf_counter() - start
     except ValueError as exc:
         print(f"skchain: error: {exc}", file=sys.stderr)
         return 2
 
-    print(f"skchain {__version__}: {name}")
-    n_parts = model.n_clusters_ if args.segment_only else model.segments_.size
-    chosen = " (chosen)" if n_clusters == "auto" else ""
-    print(f"{X.shape[0]} trajectories over {X.shape[1] // 2} frames, {n_parts} parts{chosen}, {seconds:.2f} s")
+    say(f"skchain {__version__}: {name}")
+    found = model.n_clusters_ if args.segment_only else model.segments_.size
+    chosen = " (chosen)" if n_parts == "auto" else ""
+    say(f"{X.shape[0]} trajectories over {X.shape[1] // 2} frames, {found} parts{chosen}, {seconds:.2f} s")
     if args.segment_only:
-        for k, size in enumerate(np.bincount(model.labels_, minlength=n_parts)):
-            print(f"  motion {k}: {size} trajectories")
+        for k, size in enumerate(np.bincount(model.labels_, minlength=found)):
+            say(f"  motion {k}: {size} trajectories")
     else:
         # Fitted labels are numbered arbitrarily: name them after the true
         # part each one matches best.
@@ -128,15 +182,56 @@ def main(argv=None):
                 fitted: names[true]
                 for fitted, true in match_labels(truth[kept], model.labels_[kept]).items()
             }
-        _print_chains(model, named)
+        _print_chains(model, named, say)
     if truth is not None:
         kept = model.labels_ >= 0
         error = segmentation_error(truth[kept], model.labels_[kept])
-        print(f"misclassification of the kept tracks against the ground truth: {100 * error:.2f} %")
-    if args.output:
-        np.savetxt(args.output, model.labels_, fmt="%d")
-        print(f"labels written to {args.output}")
+        say(f"misclassification of the kept tracks against the ground truth: {100 * error:.2f} %")
+    return _write_outputs(args, X, model, say)
+
+
+def _write_outputs(args, X, model, say):
+    if args.labels:
+        np.savetxt(args.labels, model.labels_, fmt="%d")
+        say(f"labels written to {args.labels}")
+    chains = not args.segment_only
+    if args.out and chains:
+        write_result(args.out, model)
+        say(f"labels and chains written to {args.out}")
+    if args.graphml and chains:
+        write_graphml(args.graphml, model)
+        say(f"chains written to {args.graphml}")
+    picture = args.plot or (DEMO_PICTURE if args.command == "demo" else None)
+    if picture:
+        try:
+            _draw(X, model if chains else None, model.labels_, picture)
+        except ImportError:
+            if args.plot:
+                print("skchain: error: --plot needs matplotlib: pip install 'skchain[plot]'", file=sys.stderr)
+                return 2
+            say(f"(install matplotlib, pip install 'skchain[plot]', for a picture in {picture})")
+        else:
+            say(f"picture written to {picture}")
     return 0
+
+
+def _draw(X, model, labels, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_chain, plot_trajectories
+
+    n_panels = 1 if model is None else 1 + len(model.chains_)
+    fig, axes = plt.subplots(1, n_panels, figsize=(5 * n_panels, 5), squeeze=False)
+    plot_trajectories(X, labels, model=model, frame=0, ax=axes[0, 0])
+    if model is not None:
+        for ax, chain in zip(axes[0, 1:], model.chains_):
+            plot_chain(chain, ax=ax)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
