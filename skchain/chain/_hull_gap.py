@@ -28,9 +28,7 @@ def hull_gap(rows_a, rows_b, dim_a=4, dim_b=4):
 
     With ``p = dim - 1`` each part's affine dimension, ``m`` its mean
     trajectory and ``U`` its ``p`` leading directions,
-
-        T = |g|**2 / (sigma**2 * (1/n_a + 1/n_b) * (D - p_a - p_b)),
-
+    ``T = |g|**2 / (sigma**2 * (1/n_a + 1/n_b) * (D - p_a - p_b))``, with
     ``g`` the shortest vector from hull ``a`` to hull ``b`` (least squares
     in ``m_a + U_a u = m_b + U_b v``), ``sigma**2`` the noise variance per
     coordinate pooled from the two fits' residuals (degrees of freedom
