@@ -57,7 +57,7 @@ def _print_chains(model, names, say):
     say(f"{len(model.chains_)} chain(s) over {model.segments_.size} parts; {outliers} outlier tracks")
     for k, chain in enumerate(model.chains_):
         say(f"chain {k}: parts {', '.join(called(n) for n in sorted(chain.nodes))}")
-        for a, b, link in sorted(chain.edges(data=True), key=lambda e: e[2]["angle"]):
+        for a, b, link in sorted(chain.edges(data=True), key=lambda e: e[2][model.split_on_]):
             x, y = link["position"][0]
             say(
                 f"  {called(a)} - {called(b)}: {link['type']:5s} angle {link['angle']:.4f} rad, "
@@ -119,7 +119,8 @@ def _parser():
     fit.add_argument("-k", "--n-parts", type=_number_of_parts,
                      help="number of parts, or 'auto' (default: the truth for Hopkins files, else auto)")
     fit.add_argument("--threshold", type=_threshold, default="auto",
-                     help="largest smallest-angle of a link in radians, or 'auto' (default)")
+                     help="split objects where a link's smallest angle exceeds this many radians "
+                     "(the paper used 0.1), or 'auto' (default): where the parts' hull gap exceeds 30")
     fit.add_argument("--segment-only", action="store_true", help="only segment the tracks into motions")
     fit.add_argument("--complete-only", action="store_true", help="drop tracks with missing frames")
     fit.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")

@@ -98,3 +98,25 @@ def test_segmentation_accuracy_works_with_make_scorer():
 
     scorer = make_scorer(segmentation_accuracy)
     assert scorer(Fixed(), np.zeros((4, 2)), [0, 0, 1, 2]) == 0.75
+
+
+def test_outliers_match_only_outliers():
+    from skchain.metrics import segmentation_accuracy
+
+    # A model rejecting a whole part is not a perfect segmentation.
+    assert segmentation_accuracy([0, 0, 1, 1], [0, 0, -1, -1]) == 0.5
+    assert segmentation_accuracy([0, 0, -1, -1], [0, 0, 1, 1]) == 0.5
+    assert segmentation_accuracy([0, 0, -1, -1], [5, 5, -1, -1]) == 1.0
+    assert match_labels([0, 0, 1, 1, -1], [3, 3, -1, 4, 4]) == {3: 0, 4: 1}
+    assert segmentation_error([-1, -1], [-1, -1]) == 0.0
+
+
+def test_exact_needs_as_many_chains_as_objects():
+    from skchain.metrics import chain_scores
+
+    truth = [_forest((0, 1, "joint"))]
+    labels = np.repeat([0, 1, 2], 5)
+    found = [_forest((0, 1, "joint")), _forest()]
+    found[1].add_node(2)  # the same edges, one more (single-node) chain
+    scores = chain_scores(truth, found, labels, labels)
+    assert scores["f1"] == 1.0 and scores["exact"] == 0.0

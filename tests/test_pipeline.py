@@ -114,11 +114,23 @@ def test_nested_parameters_reach_grid_search(person):
         meta, {"segmenter__n_neighbors": [6, 10]}, cv=KFold(2, shuffle=True, random_state=0)
     ).fit(person.X)
     assert search.best_params_["segmenter__n_neighbors"] in (6, 10)
-    assert np.all(np.isfinite(search.cv_results_["mean_test_score"]))
-    pipe_search = GridSearchCV(
-        _paper_pipeline(), {"segment__n_neighbors": [6, 10]}, cv=KFold(2, shuffle=True, random_state=0)
-    ).fit(person.X)
-    assert np.all(np.isfinite(pipe_search.cv_results_["mean_test_score"]))
+    scores = search.cv_results_["mean_test_score"]
+    assert np.all(np.isfinite(scores)) and scores[0] != scores[1]
+    # The fits agree, so do the held-out chains: same segments, same chain
+    # scores on the test folds, for the Pipeline and the meta-estimator.
+    from skchain.metrics import make_chain_scorer
+
+    exact = make_chain_scorer(person.chains, "f1")
+    by_meta = GridSearchCV(
+        meta, {"segmenter__n_neighbors": [6, 10]}, scoring=exact, cv=KFold(2, shuffle=True, random_state=0)
+    ).fit(person.X, person.labels)
+    by_pipe = GridSearchCV(
+        _paper_pipeline().set_params(reject__segments="column"), {"segment__n_neighbors": [6, 10]},
+        scoring=exact, cv=KFold(2, shuffle=True, random_state=0),
+    ).fit(person.X, person.labels)
+    np.testing.assert_allclose(
+        by_pipe.cv_results_["split0_test_score"], by_meta.cv_results_["split0_test_score"]
+    )
 
 
 def test_preprocessing_steps_compose(person):

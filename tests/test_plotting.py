@@ -71,3 +71,24 @@ def test_chain_diagram(fitted, tmp_path):
     ax = plot_chain(model.chains_[0], names={int(s): f"p{s}" for s in model.segments_})
     assert sum(t.get_text().startswith("p") for t in ax.texts) == 10
     plt.close(ax.figure)
+
+
+def test_true_colours_with_a_fitted_skeleton_and_a_precomputed_model(fitted, tmp_path):
+    from skchain import LocalSubspaceClustering, SubspaceRANSAC
+    from sklearn.pipeline import Pipeline
+
+    scene, model = fitted
+    # True labels colour the tracks; the skeleton stays the model's.
+    ax = plot_trajectories(scene.X, scene.labels, model=model)
+    skeleton = [line for line in ax.lines if line.get_color() == "k" and line.get_linestyle() == "-"]
+    assert len(skeleton) == 18 and all(np.isfinite(line.get_xydata()).all() for line in skeleton)
+    plt.close(ax.figure)
+    pipe = Pipeline([
+        ("segment", LocalSubspaceClustering(10, random_state=0)),
+        ("reject", SubspaceRANSAC(random_state=0)),
+        ("chain", KinematicChainEstimator(segmenter="precomputed")),
+    ])
+    with_column = pipe[:-1].fit_transform(scene.X)
+    chain_step = pipe[-1].fit(with_column)
+    ax = plot_trajectories(with_column, model=chain_step)
+    assert _render(ax, tmp_path / "pipeline.png") > 10_000

@@ -11,8 +11,9 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
 from ..subspace import distances_to_subspaces
+from ..subspace._distance import nearest_subspace, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
-from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
+from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import OUTLIER, split_segment_column
 from ..utils._validation import (
     check_even_columns,
@@ -94,7 +95,8 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         Number of parts, passed to the default segmenter; ``"auto"`` lets
         it choose (see
         :class:`~skchain.cluster.ArticulatedMotionClustering`). Required
-        unless ``segmenter`` is given.
+        with the default segmenter, unused otherwise (configure the given
+        segmenter instead).
     segmenter : estimator, "precomputed" or None, default=None
         A clusterer with ``fit`` and ``labels_``; cloned. ``None`` uses
         :class:`~skchain.cluster.ArticulatedMotionClustering` ``(n_clusters,
@@ -130,8 +132,12 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
     part_dim : int or "auto", default="auto"
         Dimension of each part's motion subspace: 4 for a rigid part under
         an affine camera, more for a non-rigid one. ``"auto"`` reads it from
-        the part's trajectories (:func:`~skchain.subspace.motion_dimension`:
-        the Gavish-Donoho rank, at least 4, at most 10).
+        the part's final trajectories
+        (:func:`~skchain.subspace.motion_dimension`: the Gavish-Donoho
+        rank, at least 4, at most 10). It is decided here, not taken from
+        the outlier rejector, so that the meta-estimator and the Pipeline
+        (which has no rejector inside the chain step) agree; an int
+        overrides both.
     random_state : int, RandomState instance or None, default=None
         Passed to the default segmenter and outlier rejector.
 
@@ -267,9 +273,13 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
         if self.segments_.size == 0:
+            fix = (
+                "label more trajectories in the segment column"
+                if self.segmenter == "precomputed" else "ask for fewer parts (n_clusters)"
+            )
             raise ValueError(
-                "No part kept enough trajectories for a motion subspace; track "
-                "more points or ask for fewer parts (n_clusters)."
+                f"No part kept enough trajectories for a motion subspace; track "
+                f"more points or {fix}."
             )
         sizes = np.array([np.count_nonzero(labels == s) for s in self.segments_])
         dims = np.array([dims_of[int(s)] for s in self.segments_])
@@ -398,7 +408,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         lies farther than the rows the subspace was fitted to), and never
         less than the farthest training trajectory.
         """
-        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
+        scale = rms_norm(centred)
         thresholds = []
         for segment, basis in zip(self.segments_, self.subspaces_):
             own = distances_to_subspaces(centred[labels == segment], [basis])[:, 0]
@@ -441,15 +451,11 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         if given is not None:
             return np.where(np.isin(given, self.segments_), given, OUTLIER)
         distances = distances_to_subspaces(centred, self.subspaces_)
-        nearest = distances.argmin(axis=1)
+        nearest = nearest_subspace(distances, centred)
         close = distances[np.arange(len(nearest)), nearest] <= self.residual_thresholds_[nearest]
         return np.where(close, self.segments_[nearest], OUTLIER)
 
-    def _subspace_fit(self, X):
+    def _score_geometry(self, X):
         centred, _ = self._trajectories(X)
-        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", centred, centred))))
-        return nearest_subspace_fit(
-            distances_to_subspaces(centred, self.subspaces_),
-            [basis.shape[1] for basis in self.subspaces_],
-            centred.shape[1], self.labels_.size, scale,
-        )
+        distances = distances_to_subspaces(centred, self.subspaces_)
+        return centred, distances, [basis.shape[1] for basis in self.subspaces_]

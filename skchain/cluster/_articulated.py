@@ -8,7 +8,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces, subspace_basis
-from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
+from ..utils._scoring import SubspaceScoreMixin
 from ..utils._threads import serial_if_small
 from ..utils._validation import (
     check_n_clusters,
@@ -443,15 +443,11 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         """
         return self.subspace_distances(X).argmin(axis=1)
 
-    def _subspace_fit(self, X):
+    def _score_geometry(self, X):
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
         X = X.astype(np.float64, copy=False)
-        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", X, X))))
-        return nearest_subspace_fit(
-            distances_to_subspaces(X, self.subspaces_),
-            [basis.shape[1] for basis in self.subspaces_],
-            X.shape[1], self.labels_.size, scale,
-        )
+        distances = distances_to_subspaces(X, self.subspaces_)
+        return X, distances, [basis.shape[1] for basis in self.subspaces_]
 
 
 def _check_neighborhoods(neighborhoods):

@@ -10,7 +10,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import subspace_affinity
 from ..subspace._rank import rank_from_singular_values
-from ..utils._scoring import SubspaceScoreMixin, nearest_subspace_fit
+from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import feature_names_with_segment, with_segment_column
 from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters
@@ -423,10 +423,9 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         """
         return self.subspace_distances(X).argmin(axis=1)
 
-    def _subspace_fit(self, X):
-        scale = float(np.sqrt(np.mean([m @ m for m in self.segment_means_])))
-        return nearest_subspace_fit(
-            self.subspace_distances(X),
-            [basis.shape[1] for basis in self.subspaces_],
-            self.n_features_in_, self.labels_.size, scale, affine=True,
-        )
+    _affine_subspaces = True
+
+    def _score_geometry(self, X):
+        distances = self.subspace_distances(X)
+        rows = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        return rows, distances, [basis.shape[1] for basis in self.subspaces_]

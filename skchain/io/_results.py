@@ -5,14 +5,7 @@ import json
 import networkx as nx
 import numpy as np
 
-
-def _plain(value):
-    """JSON-ready: arrays to nested lists, numpy scalars to Python ones."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
+from ..utils._plain import plain as _plain
 
 
 def chains_to_json(model):

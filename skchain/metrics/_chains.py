@@ -6,8 +6,7 @@ rows that both labellings call inliers), then compares the edges of the two
 forests: an edge is the unordered pair of parts it links.
 """
 
-import numpy as np
-
+from ..utils._plain import plain as _plain
 from ._segmentation import check_label_pair, match_labels
 
 CHAIN_METRICS = ("precision", "recall", "f1", "exact", "link_type_accuracy")
@@ -171,7 +170,3 @@ def _edges(chains, mapping=None):
             edges[frozenset((_plain(a), _plain(b)))] = link_type
     return edges
 
-
-def _plain(node):
-    """numpy integers and Python ints compare and hash alike only as ints."""
-    return node.item() if isinstance(node, np.generic) else node

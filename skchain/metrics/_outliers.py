@@ -2,9 +2,8 @@
 
 import numpy as np
 
+from ..utils._segment_column import OUTLIER
 from ._segmentation import check_label_pair
-
-OUTLIER = -1
 
 
 def outlier_precision_recall(labels_true, labels_pred):

@@ -9,7 +9,9 @@ def match_labels(labels_true, labels_pred):
     """Best one-to-one matching of predicted segments to true ones.
 
     The matching maximises the number of rows whose matched labels agree
-    (the Hungarian algorithm on the contingency table).
+    (the Hungarian algorithm on the contingency table). The outlier label
+    -1 (of numeric labellings) is never matched to a segment: rows either
+    labelling calls outliers take no part.
 
     Parameters
     ----------
@@ -29,7 +31,7 @@ def match_labels(labels_true, labels_pred):
     >>> match_labels([0, 0, 1, 1], [1, 1, 0, 0])
     {0: 1, 1: 0}
     """
-    true_ids, pred_ids, table, rows, cols = _best_matching(labels_true, labels_pred)
+    true_ids, pred_ids, rows, cols, _ = _best_matching(labels_true, labels_pred)
     return {pred_ids[r].item(): true_ids[c].item() for r, c in zip(rows, cols)}
 
 
@@ -38,7 +40,9 @@ def segmentation_error(labels_true, labels_pred):
 
     ``1 - max_pi sum_i [labels_true[i] == pi(labels_pred[i])] / n``, the
     maximum over one-to-one matchings ``pi`` (see :func:`match_labels`): the
-    misclassification rate reported on the Hopkins 155 benchmark.
+    misclassification rate reported on the Hopkins 155 benchmark. The
+    outlier label -1 matches only itself: a true outlier is right only if
+    predicted -1, and a trajectory of a part predicted -1 is wrong.
 
     Parameters
     ----------
@@ -55,9 +59,11 @@ def segmentation_error(labels_true, labels_pred):
     >>> from skchain.metrics import segmentation_error
     >>> segmentation_error([0, 0, 1, 1], [1, 1, 0, 1])
     0.25
+    >>> segmentation_error([0, 0, 1, 1], [0, 0, -1, -1])  # a part rejected
+    0.5
     """
-    _, _, table, rows, cols = _best_matching(labels_true, labels_pred)
-    return float(1.0 - table[rows, cols].sum() / table.sum())
+    _, _, _, _, right = _best_matching(labels_true, labels_pred)
+    return float(1.0 - right / np.size(labels_true))
 
 
 def segmentation_accuracy(labels_true, labels_pred):
@@ -97,14 +103,30 @@ def check_label_pair(labels_true, labels_pred):
     return true, pred
 
 
+def _outliers(labels):
+    """Rows labelled -1 (numeric labellings only: any other label is a segment)."""
+    if labels.dtype.kind in "iuf":
+        return labels == -1
+    return np.zeros(labels.shape, dtype=bool)
+
+
 def _best_matching(labels_true, labels_pred):
-    """Contingency table (predicted x true) and its maximum matching."""
+    """The maximum matching of predicted to true segments, -1 matched to -1 only.
+
+    Returns the segment ids, the matched (row, column) pairs of the
+    predicted x true contingency table of the non-outlier rows, and the
+    number of rows the matching gets right: matched rows plus rows both
+    labellings call outliers.
+    """
     true, pred = check_label_pair(labels_true, labels_pred)
     if true.size == 0:
         raise ValueError("labels_true and labels_pred are empty.")
-    true_ids, true_idx = np.unique(true, return_inverse=True)
-    pred_ids, pred_idx = np.unique(pred, return_inverse=True)
+    outlier_true, outlier_pred = _outliers(true), _outliers(pred)
+    segment = ~outlier_true & ~outlier_pred
+    true_ids, true_idx = np.unique(true[segment], return_inverse=True)
+    pred_ids, pred_idx = np.unique(pred[segment], return_inverse=True)
     table = np.zeros((pred_ids.size, true_ids.size))
     np.add.at(table, (pred_idx, true_idx), 1)
     rows, cols = linear_sum_assignment(table, maximize=True)
-    return true_ids, pred_ids, table, rows, cols
+    right = float(table[rows, cols].sum()) + float(np.count_nonzero(outlier_true & outlier_pred))
+    return true_ids, pred_ids, rows, cols, right

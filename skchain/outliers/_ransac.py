@@ -10,6 +10,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces
+from ..subspace._distance import nearest_subspace, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._segment_column import (
     SEGMENT_COLUMN,
@@ -269,7 +270,7 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
             index = np.searchsorted(self.segments_, given).clip(0, max(len(self.segments_) - 1, 0))
         else:
             distances = distances_to_subspaces(X, self.subspaces_)
-            index = _nearest(distances, X)
+            index = nearest_subspace(distances, X)
             known = np.ones(X.shape[0], dtype=bool)
         rows = np.arange(X.shape[0])
         fits = known & (distances[rows, index] <= self.residual_thresholds_[index])
@@ -354,7 +355,7 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
     def _ransac(self, rows, dim, rng):
         """Best subspace of ``dim`` dimensions over minimal samples of ``rows``."""
         m = rows.shape[0]
-        scale = float(np.sqrt(np.mean(np.einsum("ij,ij->i", rows, rows))))
+        scale = rms_norm(rows)
         best_score, best_basis = np.inf, None
         needed, n_trials = self.max_trials, 0
         while n_trials < min(needed, self.max_trials):
@@ -423,13 +424,3 @@ def _trials_needed(inlier_ratio, dim, probability):
         return np.inf
     return int(np.ceil(np.log(1.0 - probability) / np.log(1.0 - good)))
 
-
-def _nearest(distances, X):
-    """Index of each row's nearest subspace; ties within rounding go to the first.
-
-    Subspaces that contain a row all put it at a rounding-error distance,
-    whose order depends on how many rows share the matrix product.
-    """
-    scale = np.linalg.norm(X, axis=1, keepdims=True)
-    tied = distances <= distances.min(axis=1, keepdims=True) + _ROUNDING * scale
-    return tied.argmax(axis=1)

@@ -46,10 +46,12 @@ def plot_trajectories(X, labels=None, *, model=None, frame=0, image=None, ax=Non
     ----------
     X : array-like of shape (n_trajectories, 2 * n_frames)
     labels : array-like of shape (n_trajectories,), default=None
-        Segments, -1 for outliers; ``model.labels_`` when a model is given,
-        else all one colour.
+        The colours: segments, -1 for outliers (true labels, say);
+        ``model.labels_`` when a model is given, else all one colour.
     model : KinematicChainEstimator, default=None
-        Fitted on ``X``; its chains are drawn.
+        Fitted on ``X`` (with its segment column, if it was fitted with
+        ``segmenter="precomputed"``); its chains are drawn, at the
+        centroids of its own parts.
     frame : int, default=0
         The frame (0-based) whose positions and joints are drawn.
     image : array-like, default=None
@@ -74,7 +76,10 @@ def plot_trajectories(X, labels=None, *, model=None, frame=0, image=None, ax=Non
     True
     """
     ax = _axes(ax)
-    points = np.asarray(X, dtype=float).reshape(len(X), -1, 2)
+    X = np.asarray(X, dtype=float)
+    if model is not None and getattr(model, "segmenter", None) == "precomputed":
+        X = X[:, :-1]  # the segment column the model was fitted with
+    points = X.reshape(len(X), -1, 2)
     if labels is None:
         labels = model.labels_ if model is not None else np.zeros(len(points), dtype=int)
     labels = np.asarray(labels)
@@ -93,7 +98,7 @@ def plot_trajectories(X, labels=None, *, model=None, frame=0, image=None, ax=Non
             label="outliers" if label == OUTLIER else f"part {label}", zorder=3,
         )
     if model is not None:
-        _draw_skeletons(ax, points, labels, model, frame)
+        _draw_skeletons(ax, points, np.asarray(model.labels_), model, frame)
     if image is None:
         ax.invert_yaxis()  # image coordinates: y grows downwards
     ax.set_aspect("equal")

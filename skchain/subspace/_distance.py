@@ -75,3 +75,35 @@ def distances_to_subspaces(X, bases, *, relative=False):
         np.divide(distances, norms, out=distances, where=norms > 0)
         distances[np.broadcast_to(norms == 0, distances.shape)] = 0.0
     return distances
+
+
+def rms_norm(X):
+    """Root-mean-square norm of the rows of ``X``: the data's size, for rounding floors."""
+    X = np.asarray(X, dtype=float)
+    return float(np.sqrt(np.mean(np.einsum("ij,ij->i", X, X)))) if X.size else 0.0
+
+
+# Distances within this fraction of a row's norm of the nearest are ties.
+_TIE = 1e-9
+
+
+def nearest_subspace(distances, X):
+    """Index of each row's nearest subspace; ties within rounding go to the first.
+
+    Subspaces that contain a row all put it at a rounding-error distance,
+    whose order would depend on how many rows share the matrix product (and
+    so break the invariance of a prediction to batching).
+
+    Parameters
+    ----------
+    distances : ndarray of shape (n_samples, n_subspaces)
+    X : ndarray of shape (n_samples, n_features)
+        The rows the distances are of.
+
+    Returns
+    -------
+    nearest : ndarray of shape (n_samples,), dtype int
+    """
+    scale = np.linalg.norm(X, axis=1, keepdims=True)
+    tied = distances <= distances.min(axis=1, keepdims=True) + _TIE * scale
+    return tied.argmax(axis=1)

@@ -10,6 +10,7 @@ explains held-out trajectories with few parts.
 import numpy as np
 
 from ..metrics import segmentation_accuracy
+from ..subspace._distance import rms_norm
 
 # Residuals below this fraction of the rows' size are rounding error: a
 # noise-free fit must not score infinitely well.
@@ -90,7 +91,12 @@ def nearest_subspace_fit(distances, dims, n_features, n_fit, scale, *, affine=Fa
 
 
 class SubspaceScoreMixin:
-    """``score`` from ``_subspace_fit(X)``, which returns :func:`nearest_subspace_fit`."""
+    """``score`` from ``_score_geometry(X)``: (rows, distances to every subspace, their dims).
+
+    ``_affine_subspaces`` says whether the subspaces are affine.
+    """
+
+    _affine_subspaces = False
 
     def score(self, X, y=None):
         """How well the fitted model explains the rows of ``X``.
@@ -120,4 +126,8 @@ class SubspaceScoreMixin:
         """
         if y is not None:
             return segmentation_accuracy(y, self.predict(X))
-        return subspace_model_score(*self._subspace_fit(X))
+        rows, distances, dims = self._score_geometry(X)
+        return subspace_model_score(*nearest_subspace_fit(
+            distances, dims, rows.shape[1], self.labels_.size, rms_norm(rows),
+            affine=self._affine_subspaces,
+        ))
