@@ -6,6 +6,9 @@ chain of a built-in synthetic person (10 parts, 200 tracks over 60 frames,
 ``skchain fit TRACKS`` does the same for a track file (see
 :func:`skchain.io.read_tracks`: long or wide CSV, ``.npy``, ``.npz``, a
 Hopkins 155 sequence) and writes the labels and chains on request.
+``skchain track VIDEO --out tracks.csv`` tracks features through a video
+(OpenCV), and ``skchain run VIDEO`` tracks, fits and draws the chain on a
+frame.
 """
 
 import argparse
@@ -20,7 +23,7 @@ from .datasets import make_articulated
 from .io import read_tracks, write_graphml, write_result
 from .metrics import match_labels, segmentation_error
 
-COMMANDS = ("demo", "fit")
+COMMANDS = ("demo", "fit", "track", "run")
 DEMO_PICTURE = "skchain_demo.png"
 
 
@@ -126,6 +129,27 @@ def _parser():
     fit.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")
     fit.add_argument("--graphml", metavar="FILE", help="write the chains as GraphML")
     fit.add_argument("-o", "--labels", metavar="TXT", help="write the labels, one per line (-1: outlier)")
+
+    track = commands.add_parser(
+        "track", help="track features through a video (needs OpenCV)",
+        description="Track corners through a video by pyramidal Lucas-Kanade with "
+        "forward-backward checks, re-detecting lost ones; write a long CSV.",
+    )
+    track.add_argument("video", metavar="VIDEO")
+    track.add_argument("--out", metavar="CSV", required=True, help="the tracks, as track_id,frame,x,y lines")
+    track.add_argument("--max-features", type=int, default=500)
+    track.add_argument("--quiet", action="store_true", help="print errors only")
+
+    run = commands.add_parser(
+        "run", parents=[common], help="track a video, fit the chain, draw it on a frame",
+        description="Track a video (OpenCV), fit the chain of the tracks seen in every "
+        "frame, print it and, with --plot, draw it over the first frame.",
+    )
+    run.add_argument("video", metavar="VIDEO")
+    run.add_argument("-k", "--n-parts", type=_number_of_parts, help="number of parts, or 'auto' (default)")
+    run.add_argument("--threshold", type=_threshold, default="auto")
+    run.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")
+    run.set_defaults(segment_only=False, graphml=None, labels=None, complete_only=True, input=None)
     return parser
 
 
@@ -144,8 +168,14 @@ def main(argv=None):
         if not args.quiet:
             print(text)
 
+    if args.command == "track":
+        return _track(args, say)
+    background = None
     try:
-        if args.input is None:
+        if args.command == "run":
+            X, background, name = _tracked(args, say)
+            truth = names = None
+        elif args.input is None:
             X, truth, name, names = _builtin(args.random_state)
         else:
             X, truth, name, names = _load(args.input, args.complete_only)
@@ -188,10 +218,42 @@ def main(argv=None):
         kept = model.labels_ >= 0
         error = segmentation_error(truth[kept], model.labels_[kept])
         say(f"misclassification of the kept tracks against the ground truth: {100 * error:.2f} %")
-    return _write_outputs(args, X, model, say)
+    return _write_outputs(args, X, model, say, background)
 
 
-def _write_outputs(args, X, model, say):
+def _track(args, say):
+    from .io import write_tracks
+
+    try:
+        from .tracking import track_features
+
+        tracks = track_features(args.video, max_features=args.max_features, progress=not args.quiet)
+        write_tracks(args.out, tracks.X)
+    except (ValueError, ImportError) as exc:
+        print(f"skchain: error: {exc}", file=sys.stderr)
+        return 2
+    complete = int(np.count_nonzero(~np.isnan(tracks.X).any(axis=1)))
+    say(f"{len(tracks.X)} tracks over {tracks.n_frames} frames ({complete} seen in every frame) "
+        f"written to {args.out}")
+    return 0
+
+
+def _tracked(args, say):
+    """Tracks of the video seen in every frame, its first frame, a name."""
+    try:
+        from .tracking import read_video, track_features
+    except ImportError as exc:
+        raise ValueError(str(exc)) from exc
+    frames = read_video(args.video)
+    tracks = track_features(frames, progress=not args.quiet)
+    complete = ~np.isnan(tracks.X).any(axis=1)
+    if np.count_nonzero(complete) < 2:
+        raise ValueError(f"fewer than two tracks last all {len(frames)} frames of {args.video}.")
+    say(f"tracked {len(tracks.X)} features; {int(complete.sum())} seen in every frame are fitted")
+    return tracks.X[complete], frames[0], args.video
+
+
+def _write_outputs(args, X, model, say, background=None):
     if args.labels:
         np.savetxt(args.labels, model.labels_, fmt="%d")
         say(f"labels written to {args.labels}")
@@ -205,7 +267,7 @@ def _write_outputs(args, X, model, say):
     picture = args.plot or (DEMO_PICTURE if args.command == "demo" else None)
     if picture:
         try:
-            _draw(X, model if chains else None, model.labels_, picture)
+            _draw(X, model if chains else None, model.labels_, picture, background)
         except ImportError:
             if args.plot:
                 print("skchain: error: --plot needs matplotlib: pip install 'skchain[plot]'", file=sys.stderr)
@@ -216,7 +278,7 @@ def _write_outputs(args, X, model, say):
     return 0
 
 
-def _draw(X, model, labels, path):
+def _draw(X, model, labels, path, background=None):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -226,7 +288,7 @@ def _draw(X, model, labels, path):
 
     n_panels = 1 if model is None else 1 + len(model.chains_)
     fig, axes = plt.subplots(1, n_panels, figsize=(5 * n_panels, 5), squeeze=False)
-    plot_trajectories(X, labels, model=model, frame=0, ax=axes[0, 0])
+    plot_trajectories(X, labels, model=model, frame=0, image=background, ax=axes[0, 0])
     if model is not None:
         for ax, chain in zip(axes[0, 1:], model.chains_):
             plot_chain(chain, ax=ax)

@@ -3,7 +3,12 @@
 from ._articulated import make_articulated
 from ._hopkins import load_hopkins155, load_hopkins_sequence
 from ._rigid import make_rigid_motions
+from ._video import make_planar_arm_video
 
 __all__ = [
+    "load_hopkins155",
+    "load_hopkins_sequence",
     "make_articulated",
-    "load_hopkins155", "load_hopkins_sequence", "make_rigid_motions"]
+    "make_planar_arm_video",
+    "make_rigid_motions",
+]

@@ -1,0 +1,58 @@
+"""
+From a video to a chain: tracking with OpenCV
+=============================================
+
+The whole path a user takes: a video, feature tracks, a chain. The video
+here is rendered (a three-link planar arm of textured links, written as
+Motion-JPEG with ``cv2.VideoWriter``), so the truth is known; the tracker is
+:func:`skchain.tracking.track_features` (Shi-Tomasi corners, pyramidal
+Lucas-Kanade with forward-backward checks, re-detection of lost features).
+Needs the ``tracking`` extra (``opencv-python-headless``).
+"""
+
+# %%
+import os
+import tempfile
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from skchain import KinematicChainEstimator
+from skchain.datasets import make_planar_arm_video
+from skchain.metrics import chain_scores, segmentation_error
+from skchain.plotting import plot_chain, plot_trajectories
+from skchain.tracking import track_features
+
+path = os.path.join(tempfile.mkdtemp(), "arm.avi")
+video = make_planar_arm_video(path, random_state=3)
+fig, axes = plt.subplots(1, 3, figsize=(12, 3))
+for ax, frame in zip(axes, (0, 15, 29)):
+    ax.imshow(video.frames[frame], cmap="gray")
+    ax.set_title(f"frame {frame + 1}")
+    ax.set_axis_off()
+
+# %%
+# Track. Features are lost (the links turn, the video is lossy) and found
+# again: a track starts where it was first seen and is ``NaN`` elsewhere.
+tracks = track_features(path)
+complete = ~np.isnan(tracks.X).any(axis=1)
+print(f"{len(tracks.X)} tracks over {tracks.n_frames} frames; {complete.sum()} seen in every frame; "
+      f"{np.count_nonzero(tracks.first_frame > 0)} started after the first frame")
+
+# %%
+# The estimators take complete tracks (missing frames are not handled yet):
+# fit the chain of the tracks seen in every frame and score it against the
+# rendered truth (which link each track starts on).
+X = tracks.X[complete]
+truth = video.part_at(X[:, :2], 0)
+on_arm = truth >= 0
+model = KinematicChainEstimator(n_clusters=3, random_state=0).fit(X[on_arm])
+print(f"misclassified {100 * segmentation_error(truth[on_arm], model.labels_):.1f}% of the tracks")
+print(chain_scores([video.chain], model.chains_, truth[on_arm], model.labels_))
+
+# %%
+# The tracks and the recovered skeleton over the first frame of the video.
+fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+plot_trajectories(X[on_arm], model=model, frame=0, image=video.frames[0], ax=left)
+plot_chain(model.chains_[0], ax=right)
+plt.show()
