@@ -68,28 +68,25 @@ def _print_chains(model, names, say):
             )
 
 
-def _number_of_parts(text):
-    if text == "auto":
-        return text
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}")
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}")
-    return value
+def _positive_or_auto(cast, noun):
+    """An argparse type: ``"auto"``, or a positive ``cast(text)``."""
+
+    def parse(text):
+        if text == "auto":
+            return text
+        try:
+            value = cast(text)
+        except ValueError:
+            value = None
+        if value is None or not value > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive {noun} or 'auto', got {text!r}")
+        return value
+
+    return parse
 
 
-def _threshold(text):
-    if text == "auto":
-        return text
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive number or 'auto', got {text!r}")
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number or 'auto', got {text!r}")
-    return value
+_number_of_parts = _positive_or_auto(int, "integer")
+_threshold = _positive_or_auto(float, "number")
 
 
 def _parser():
