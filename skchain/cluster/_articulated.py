@@ -32,6 +32,9 @@ _ROUNDING_RESIDUAL = 1e-9
 _DEFLATE = 1e-28
 _BISECTIONS = 64
 
+# Entries of the largest temporary the residual affinity builds at once.
+_BLOCK_ENTRIES = 2**22
+
 
 def mean_image_distances(X):
     """Mean image distance between every pair of trajectories, over the frames."""
@@ -39,8 +42,8 @@ def mean_image_distances(X):
     distances = np.zeros((X.shape[0], X.shape[0]))
     # Frame by frame keeps the memory at n^2 instead of n^2 * n_frames.
     for frame in range(points.shape[1]):
-        diff = points[:, None, frame] - points[None, :, frame]
-        distances += np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+        x, y = points[:, frame, 0], points[:, frame, 1]
+        distances += np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
     return distances / points.shape[1]
 
 
@@ -58,9 +61,15 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
     hoods = X[order[:, : n_neighbors + 1]]
     _, _, vt = np.linalg.svd(hoods, full_matrices=False)
     bases = vt[:, :dim]  # (n, dim, n_features)
-    coords = np.einsum("idf,jf->ijd", bases, X)
     sq_norms = np.einsum("ij,ij->i", X, X)
-    r2 = np.maximum(sq_norms[None, :] - np.einsum("ijd,ijd->ij", coords, coords), 0.0)
+    r2 = np.empty((len(X), len(X)))
+    # Blocks of models at a time: the coordinates of every row in every
+    # model, (n, n, dim), would dominate the memory.
+    step = max(1, _BLOCK_ENTRIES // max(len(X) * dim, 1))
+    for start in range(0, len(X), step):
+        coords = np.einsum("idf,jf->ijd", bases[start:start + step], X)
+        r2[start:start + step] = sq_norms[None, :] - np.einsum("ijd,ijd->ij", coords, coords)
+    np.maximum(r2, 0.0, out=r2)
     own = np.take_along_axis(r2, order[:, 1 : n_neighbors + 1], axis=1)
     # Noise-free data leave rounding errors as residuals; measured against
     # those, every genuine fit would look like an outlier.
