@@ -26,22 +26,17 @@ import numpy as np
 
 from skchain import KinematicChainEstimator
 from skchain.datasets import load_hopkins_sequence, make_articulated
-from skchain.metrics import match_labels, segmentation_error
+from skchain.metrics import chain_scores, match_labels, segmentation_error
 from skchain.utils._testing import GivenLabels
 
 
-def chain_scores(model, scene):
-    """(misclassification, exact chain, exact link types) of one fitted scene."""
+def scene_scores(model, scene):
+    """(misclassification of the true inliers, exact chain, exact link types) of one fit."""
     inliers = scene.labels >= 0
     error = segmentation_error(scene.labels[inliers], model.labels_[inliers])
-    to_true = match_labels(scene.labels[inliers], model.labels_[inliers])
-    found = {
-        frozenset((to_true.get(a, -1), to_true.get(b, -1))): t
-        for chain in model.chains_ for a, b, t in chain.edges(data="type")
-    }
-    truth = {frozenset(e[:2]): e[2] for c in scene.chains for e in c.edges(data="type")}
-    exact = set(found) == set(truth) and len(model.chains_) == len(scene.chains)
-    return error, exact, exact and found == truth
+    scores = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)
+    exact = scores["exact"] == 1.0
+    return error, exact, exact and scores["link_type_accuracy"] == 1.0
 
 
 def fit(scene, given=False, **params):
@@ -61,7 +56,7 @@ def sweep(title, seeds, given=False, **scene_params):
     for seed in seeds:
         scene = make_articulated(random_state=seed, **scene_params)
         try:
-            rows.append(chain_scores(fit(scene, given), scene))
+            rows.append(scene_scores(fit(scene, given), scene))
         except ValueError as exc:  # reported, counted as a failure
             print(f"    seed {seed}: {exc}")
             rows.append((np.nan, False, False))
@@ -102,7 +97,7 @@ def outliers(seeds, **scene_params):
         scene = make_articulated(outlier_fraction=0.1, random_state=seed, **scene_params)
         model = fit(scene)
         recall.append(np.mean(model.labels_[scene.labels < 0] == -1))
-        exact.append(chain_scores(model, scene)[1])
+        exact.append(scene_scores(model, scene)[1])
     print(f"10% outliers, {scene_params}: outlier recall {100 * np.mean(recall):.1f}%  "
           f"exact chain {sum(exact)}/{len(seeds)}")
 

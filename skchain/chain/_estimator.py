@@ -11,7 +11,7 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from ..cluster import ArticulatedMotionClustering
 from ..outliers import SubspaceRANSAC
 from ..subspace import distances_to_subspaces
-from ..subspace._distance import nearest_subspace, rms_norm
+from ..subspace._distance import nearest_within, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import OUTLIER, split_segment_column
@@ -285,7 +285,11 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         dims = np.array([dims_of[int(s)] for s in self.segments_])
 
         self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)
-        self.residual_thresholds_ = self._training_residuals(centred, labels)
+        own_residuals = [
+            distances_to_subspaces(centred[labels == segment], [basis])[:, 0]
+            for segment, basis in zip(self.segments_, self.subspaces_)
+        ]
+        self.residual_thresholds_ = self._training_residuals(own_residuals, rms_norm(centred))
         self.proximity_, self.second_proximity_ = proximity_matrices(self.subspaces_)
         self.hull_gaps_ = hull_gap_matrix(centred, labels, self.segments_, dims)
         self.graph_ = proximity_graph(
@@ -293,7 +297,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         )
         self.split_on_, self.threshold_ = split_rule(self.threshold)
         self.chains_ = grow_chains(self.graph_, self.threshold_, weight=self.split_on_)
-        self._warn_degenerate_parts(centred, labels)
+        self._warn_degenerate_parts(centred, labels, own_residuals)
         index = {int(s): k for k, s in enumerate(self.segments_)}
         for chain in self.chains_:
             for a, b, edge in chain.edges(data=True):
@@ -353,7 +357,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             return motion_dimension(rows, max_dim=_MAX_PART_DIM)
         return self.part_dim
 
-    def _warn_degenerate_parts(self, centred, labels):
+    def _warn_degenerate_parts(self, centred, labels, own_residuals):
         """Warn about parts whose motion says little, and links that mean little.
 
         A part whose trajectories move less than ``_STILL_SNR`` times their
@@ -365,10 +369,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         """
         n_frames = centred.shape[1] // 2
         still = []
-        for segment, basis in zip(self.segments_, self.subspaces_):
+        for segment, basis, residual in zip(self.segments_, self.subspaces_, own_residuals):
             rows = centred[labels == segment].reshape(-1, n_frames, 2)
             motion = np.sqrt(np.mean((rows - rows.mean(axis=1, keepdims=True)) ** 2))
-            residual = distances_to_subspaces(rows.reshape(len(rows), -1), [basis])[:, 0]
             noise = np.sqrt(np.mean(residual**2) / max(centred.shape[1] - basis.shape[1], 1))
             if motion <= _STILL_SNR * noise:
                 still.append(int(segment))
@@ -400,18 +403,17 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                 UserWarning,
             )
 
-    def _training_residuals(self, centred, labels):
+    def _training_residuals(self, own_residuals, scale):
         """Per part, how far from its subspace a trajectory of it may lie.
 
-        ``_OUTLIER_RMS`` times the part's root-mean-square residual,
-        corrected for the dimensions fitted to its own rows (a held-out row
-        lies farther than the rows the subspace was fitted to), and never
-        less than the farthest training trajectory.
+        ``_OUTLIER_RMS`` times the part's root-mean-square residual (of its
+        own trajectories, ``own_residuals``), corrected for the dimensions
+        fitted to its own rows (a held-out row lies farther than the rows
+        the subspace was fitted to), and never less than the farthest
+        training trajectory.
         """
-        scale = rms_norm(centred)
         thresholds = []
-        for segment, basis in zip(self.segments_, self.subspaces_):
-            own = distances_to_subspaces(centred[labels == segment], [basis])[:, 0]
+        for own, basis in zip(own_residuals, self.subspaces_):
             rms = np.sqrt(np.sum(own**2) / max(own.size - basis.shape[1], 1))
             # A margin over rounding: the farthest training trajectory must stay
             # in, however the rows of a later predict are batched.
@@ -451,11 +453,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         if given is not None:
             return np.where(np.isin(given, self.segments_), given, OUTLIER)
         distances = distances_to_subspaces(centred, self.subspaces_)
-        nearest = nearest_subspace(distances, centred)
-        close = distances[np.arange(len(nearest)), nearest] <= self.residual_thresholds_[nearest]
+        nearest, close = nearest_within(distances, centred, self.residual_thresholds_)
         return np.where(close, self.segments_[nearest], OUTLIER)
 
     def _score_geometry(self, X):
         centred, _ = self._trajectories(X)
-        distances = distances_to_subspaces(centred, self.subspaces_)
-        return centred, distances, [basis.shape[1] for basis in self.subspaces_]
+        return centred, distances_to_subspaces(centred, self.subspaces_)

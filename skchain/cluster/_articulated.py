@@ -505,8 +505,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     def _score_geometry(self, X):
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
         X = X.astype(np.float64, copy=False)
-        distances = distances_to_subspaces(X, self.subspaces_)
-        return X, distances, [basis.shape[1] for basis in self.subspaces_]
+        return X, distances_to_subspaces(X, self.subspaces_)
 
 
 def _check_neighborhoods(neighborhoods):

@@ -344,10 +344,15 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
             Euclidean distances, in the units of ``X``; ``inf`` for a
             segment left empty by the fit.
         """
+        return self._distances(self._validated(X))
+
+    def _validated(self, X):
         check_is_fitted(self)
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        X = X.astype(np.float64, copy=False)
-        return affine_distances(X, self.segment_means_, self.subspaces_)
+        return X.astype(np.float64, copy=False)
+
+    def _distances(self, rows):
+        return affine_distances(rows, self.segment_means_, self.subspaces_)
 
     def fit_transform(self, X, y=None):
         """Fit, then return ``X`` with ``labels_`` appended as its last column.
@@ -388,9 +393,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         -------
         X_out : ndarray of shape (n_samples, n_features + 1)
         """
-        labels = self.predict(X)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        return with_segment_column(X.astype(np.float64, copy=False), labels)
+        rows = self._validated(X)
+        return with_segment_column(rows, self._distances(rows).argmin(axis=1))
 
     def get_feature_names_out(self, input_features=None):
         """Names of the output columns: the input's, then ``"segment"``.
@@ -426,6 +430,5 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
     _affine_subspaces = True
 
     def _score_geometry(self, X):
-        distances = self.subspace_distances(X)
-        rows = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        return rows, distances, [basis.shape[1] for basis in self.subspaces_]
+        rows = self._validated(X)
+        return rows, self._distances(rows)

@@ -4,10 +4,13 @@ import networkx as nx
 import numpy as np
 from sklearn.utils import Bunch, check_random_state
 
-# Links of the arm: length and width (pixels) and the joint on the parent
-# (distance along its length). The base rotates and drifts; each other
-# link turns about its joint at the end of its parent.
+# Links of the arm: length and width (pixels). The base rotates and drifts;
+# each other link turns about its joint near the end of its parent.
 _LINKS = ((170, 64), (150, 48), (130, 40))
+# Where the next link's joint sits along each link, from where the link
+# starts (the base's left end, or the link's own joint): inside the base,
+# half a width from its end; 6 px from the second link's end.
+_NEXT_JOINT = (170 - 64 / 2, 150 - 6.0)
 _TEXTURE_BLOCK = 6
 
 
@@ -77,7 +80,8 @@ def make_planar_arm_video(path=None, *, n_frames=30, size=(480, 360), fps=10, ra
                 angle = angle + relative[k - 1][f]
                 joints[(k - 1, k)][f] = pivot
             poses[f, k] = (angle, *(pivot - _rotate(angle, (0.0, h / 2))))
-            pivot = pivot + _rotate(angle, (w - h / 2, 0.0)) if k == 0 else pivot + _rotate(angle, (w - 6.0, 0.0))
+            if k < len(_NEXT_JOINT):
+                pivot = pivot + _rotate(angle, (_NEXT_JOINT[k], 0.0))
 
     frames = []
     for f in range(n_frames):

@@ -7,7 +7,7 @@ forests: an edge is the unordered pair of parts it links.
 """
 
 from ..utils._plain import plain as _plain
-from ._segmentation import check_label_pair, match_labels
+from ._segmentation import match_labels
 
 CHAIN_METRICS = ("precision", "recall", "f1", "exact", "link_type_accuracy")
 
@@ -58,7 +58,7 @@ def chain_scores(chains_true, chains_pred, labels_true, labels_pred):
     (1.0, 1.0, 0.5)
     """
     true_edges = _edges(chains_true)
-    to_true = _part_matching(labels_true, labels_pred)
+    to_true = match_labels(labels_true, labels_pred)
     pred_edges = _edges(chains_pred, to_true)
     common = set(true_edges) & set(pred_edges)
     precision = len(common) / len(pred_edges) if pred_edges else float(not true_edges)
@@ -145,15 +145,6 @@ def make_chain_scorer(chains_true, metric="f1"):
 
     scorer.__name__ = f"chain_{metric}_scorer"
     return scorer
-
-
-def _part_matching(labels_true, labels_pred):
-    """Predicted part -> true part, from the rows both call inliers."""
-    true, pred = check_label_pair(labels_true, labels_pred)
-    both = (true != -1) & (pred != -1)
-    if not both.any():
-        return {}
-    return match_labels(true[both], pred[both])
 
 
 def _edges(chains, mapping=None):

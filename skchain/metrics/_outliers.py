@@ -2,8 +2,7 @@
 
 import numpy as np
 
-from ..utils._segment_column import OUTLIER
-from ._segmentation import check_label_pair
+from ._segmentation import check_label_pair, outlier_rows
 
 
 def outlier_precision_recall(labels_true, labels_pred):
@@ -93,4 +92,4 @@ def outlier_recall(labels_true, labels_pred):
 
 def _outlier_masks(labels_true, labels_pred):
     true, pred = check_label_pair(labels_true, labels_pred)
-    return true == OUTLIER, pred == OUTLIER
+    return outlier_rows(true), outlier_rows(pred)

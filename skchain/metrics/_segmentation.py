@@ -103,7 +103,7 @@ def check_label_pair(labels_true, labels_pred):
     return true, pred
 
 
-def _outliers(labels):
+def outlier_rows(labels):
     """Rows labelled -1 (numeric labellings only: any other label is a segment)."""
     if labels.dtype.kind in "iuf":
         return labels == -1
@@ -121,7 +121,7 @@ def _best_matching(labels_true, labels_pred):
     true, pred = check_label_pair(labels_true, labels_pred)
     if true.size == 0:
         raise ValueError("labels_true and labels_pred are empty.")
-    outlier_true, outlier_pred = _outliers(true), _outliers(pred)
+    outlier_true, outlier_pred = outlier_rows(true), outlier_rows(pred)
     segment = ~outlier_true & ~outlier_pred
     true_ids, true_idx = np.unique(true[segment], return_inverse=True)
     pred_ids, pred_idx = np.unique(pred[segment], return_inverse=True)

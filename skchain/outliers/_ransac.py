@@ -10,7 +10,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces
-from ..subspace._distance import nearest_subspace, rms_norm
+from ..subspace._distance import nearest_within, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._segment_column import (
     SEGMENT_COLUMN,
@@ -266,14 +266,13 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
         if self.segment_source_ == "column":
             X, given = split_segment_column(X)
             distances = distances_to_subspaces(X, self.subspaces_)
-            known = np.isin(given, self.segments_)
             index = np.searchsorted(self.segments_, given).clip(0, max(len(self.segments_) - 1, 0))
+            fits = np.isin(given, self.segments_) & (
+                distances[np.arange(len(X)), index] <= self.residual_thresholds_[index]
+            )
         else:
             distances = distances_to_subspaces(X, self.subspaces_)
-            index = nearest_subspace(distances, X)
-            known = np.ones(X.shape[0], dtype=bool)
-        rows = np.arange(X.shape[0])
-        fits = known & (distances[rows, index] <= self.residual_thresholds_[index])
+            index, fits = nearest_within(distances, X, self.residual_thresholds_)
         labels = np.where(fits, self.segments_[index], -1)
         return with_segment_column(X, labels)
 

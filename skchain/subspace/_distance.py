@@ -107,3 +107,22 @@ def nearest_subspace(distances, X):
     scale = np.linalg.norm(X, axis=1, keepdims=True)
     tied = distances <= distances.min(axis=1, keepdims=True) + _TIE * scale
     return tied.argmax(axis=1)
+
+
+def nearest_within(distances, X, thresholds):
+    """Each row's nearest subspace, and whether it lies within that one's threshold.
+
+    Parameters
+    ----------
+    distances : ndarray of shape (n_samples, n_subspaces)
+    X : ndarray of shape (n_samples, n_features)
+        The rows the distances are of (for :func:`nearest_subspace`'s ties).
+    thresholds : ndarray of shape (n_subspaces,)
+
+    Returns
+    -------
+    nearest : ndarray of shape (n_samples,), dtype int
+    within : ndarray of shape (n_samples,), dtype bool
+    """
+    nearest = nearest_subspace(distances, X)
+    return nearest, distances[np.arange(len(nearest)), nearest] <= thresholds[nearest]

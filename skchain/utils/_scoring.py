@@ -91,9 +91,10 @@ def nearest_subspace_fit(distances, dims, n_features, n_fit, scale, *, affine=Fa
 
 
 class SubspaceScoreMixin:
-    """``score`` from ``_score_geometry(X)``: (rows, distances to every subspace, their dims).
+    """``score`` from ``_score_geometry(X)``: (rows, their distances to every subspace).
 
-    ``_affine_subspaces`` says whether the subspaces are affine.
+    The subspaces are the estimator's ``subspaces_`` (orthonormal bases);
+    ``_affine_subspaces`` says whether they are affine.
     """
 
     _affine_subspaces = False
@@ -126,7 +127,8 @@ class SubspaceScoreMixin:
         """
         if y is not None:
             return segmentation_accuracy(y, self.predict(X))
-        rows, distances, dims = self._score_geometry(X)
+        rows, distances = self._score_geometry(X)
+        dims = [basis.shape[1] for basis in self.subspaces_]
         return subspace_model_score(*nearest_subspace_fit(
             distances, dims, rows.shape[1], self.labels_.size, rms_norm(rows),
             affine=self._affine_subspaces,
