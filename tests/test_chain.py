@@ -212,3 +212,10 @@ def test_a_minimal_outlier_rejector_is_enough():
         segmenter=GivenLabels(scene.labels), outlier_rejector=LabelsOnlyRejector()
     ).fit(scene.X)
     assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_hull_gap_needs_the_same_frames():
+    from skchain.chain import hull_gap
+
+    with pytest.raises(ValueError, match="over the same frames"):
+        hull_gap(np.ones((6, 8)), np.ones((6, 10)))

@@ -97,3 +97,12 @@ def test_chains_to_json_and_graphml(tmp_path):
     assert graph.number_of_edges() == 9
     edge = next(iter(graph.edges(data=True)))[2]
     assert np.shape(json.loads(edge["position"])) == (60, 2)
+
+
+def test_unfitted_models_are_refused(tmp_path):
+    from sklearn.exceptions import NotFittedError
+
+    with pytest.raises(NotFittedError, match="not fitted"):
+        chains_to_json(KinematicChainEstimator(2))
+    with pytest.raises(NotFittedError, match="not fitted"):
+        write_graphml(tmp_path / "c.graphml", KinematicChainEstimator(2))

@@ -92,3 +92,14 @@ def test_true_colours_with_a_fitted_skeleton_and_a_precomputed_model(fitted, tmp
     chain_step = pipe[-1].fit(with_column)
     ax = plot_trajectories(with_column, model=chain_step)
     assert _render(ax, tmp_path / "pipeline.png") > 10_000
+
+
+def test_bad_input_to_the_plots():
+    from sklearn.exceptions import NotFittedError
+
+    with pytest.raises(NotFittedError, match="not fitted"):
+        plot_proximity(KinematicChainEstimator(2))
+    with pytest.raises(ValueError, match="an x and a y per frame"):
+        plot_trajectories(np.ones((4, 5)))
+    with pytest.raises(ValueError, match="must be 2-D"):
+        plot_trajectories(np.ones(6))

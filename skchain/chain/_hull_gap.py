@@ -65,8 +65,13 @@ def hull_gap(rows_a, rows_b, dim_a=4, dim_b=4):
     >>> bool(hull_gap(body, head) < 30 < hull_gap(body, other_body))
     True
     """
-    fits = [_affine_fit(np.asarray(rows, dtype=float), dim - 1)
-            for rows, dim in ((rows_a, dim_a), (rows_b, dim_b))]
+    rows_a, rows_b = np.asarray(rows_a, dtype=float), np.asarray(rows_b, dtype=float)
+    if rows_a.ndim != 2 or rows_b.ndim != 2 or rows_a.shape[1] != rows_b.shape[1]:
+        raise ValueError(
+            f"rows_a and rows_b must be trajectories over the same frames (2-D, as many "
+            f"columns), got shapes {rows_a.shape} and {rows_b.shape}."
+        )
+    fits = [_affine_fit(rows, dim - 1) for rows, dim in ((rows_a, dim_a), (rows_b, dim_b))]
     return _gap_statistic(fits[0], fits[1], len(rows_a), len(rows_b), np.shape(rows_a)[1])
 
 

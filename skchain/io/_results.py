@@ -4,6 +4,7 @@ import json
 
 import networkx as nx
 import numpy as np
+from sklearn.utils.validation import check_is_fitted
 
 from ..utils._plain import plain as _plain
 
@@ -39,6 +40,7 @@ def chains_to_json(model):
     >>> len(result["chains"]), len(result["chains"][0]["edges"])
     (1, 4)
     """
+    check_is_fitted(model, "chains_")
     chains = [
         {
             "directed": False,
@@ -91,6 +93,7 @@ def write_graphml(path, model):
     model : KinematicChainEstimator
         Fitted.
     """
+    check_is_fitted(model, "chains_")
     graph = nx.Graph()
     for index, chain in enumerate(model.chains_):
         for node, data in chain.nodes(data=True):

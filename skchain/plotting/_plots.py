@@ -6,8 +6,10 @@ returns it, so that pictures compose and can be saved by the caller.
 
 import networkx as nx
 import numpy as np
+from sklearn.utils.validation import check_is_fitted
 
 from ..utils._segment_column import OUTLIER
+from ..utils._validation import check_even_columns
 
 _OUTLIER_COLOUR = "0.7"
 
@@ -75,10 +77,15 @@ def plot_trajectories(X, labels=None, *, model=None, frame=0, image=None, ax=Non
     >>> len(ax.collections) >= 5
     True
     """
-    ax = _axes(ax)
     X = np.asarray(X, dtype=float)
-    if model is not None and getattr(model, "segmenter", None) == "precomputed":
-        X = X[:, :-1]  # the segment column the model was fitted with
+    if model is not None:
+        check_is_fitted(model, "chains_")
+        if getattr(model, "segmenter", None) == "precomputed":
+            X = X[:, :-1]  # the segment column the model was fitted with
+    if X.ndim != 2:
+        raise ValueError(f"X must be 2-D (n_trajectories, 2 * n_frames), got shape {X.shape}.")
+    check_even_columns(X)
+    ax = _axes(ax)
     points = X.reshape(len(X), -1, 2)
     if labels is None:
         labels = model.labels_ if model is not None else np.zeros(len(points), dtype=int)
@@ -153,6 +160,7 @@ def plot_proximity(model, *, second=False, ax=None):
     >>> len(ax.texts), len(ax.patches)  # 5 x 5 values, 4 links framed twice
     (25, 8)
     """
+    check_is_fitted(model, "proximity_")
     plt = _pyplot()
     ax = _axes(ax)
     table = model.second_proximity_ if second else model.proximity_
