@@ -68,6 +68,8 @@ def make_articulated(
     non_rigid=None,
     n_key_shapes=2,
     outlier_fraction=0.0,
+    missing_fraction=0.0,
+    missing_pattern="tracks",
     camera="affine",
     image_size=IMAGE_SIZE,
     random_state=None,
@@ -119,6 +121,22 @@ def make_articulated(
     outlier_fraction : float, default=0.0
         Outlier trajectories (random walks across the image) added, as a
         fraction of the inlier trajectories; their label is -1.
+    missing_fraction : float, default=0.0
+        Fraction of the (trajectory, frame) entries left unobserved: their
+        x and y are ``NaN``.
+    missing_pattern : {"tracks", "occlusion", "random"}, default="tracks"
+        How entries go missing:
+
+        - ``"tracks"``: tracks are lost and found, as a tracker's are; each
+          track misses one or two stretches of frames (at its start, its end
+          or in between), of total length about ``missing_fraction`` of the
+          sequence, and is seen for at least a quarter of it;
+        - ``"occlusion"``: an occluder, a vertical band across the image,
+          sweeps from left to right over the sequence and hides every point
+          behind it, so parts disappear over stretches of frames; its width
+          is chosen to hide ``missing_fraction`` of the entries;
+        - ``"random"``: each entry independently (as when Hopkins 155
+          entries are removed at random).
     camera : {"affine", "perspective"}, default="affine"
         ``"perspective"`` puts a pinhole camera at about three object
         heights: the affine subspace model then holds only approximately.
@@ -143,6 +161,8 @@ def make_articulated(
         - ``axes``: dict mapping each axis edge to the image of a second
           point on the axis, one unit of the part's length away, shape
           (n_frames, 2);
+        - ``observed``: bool ndarray of shape (n_trajectories, n_frames),
+          False where the entry is ``NaN``;
         - ``image_size``, ``extent`` (``max(image_size)``).
 
     Examples
@@ -156,6 +176,7 @@ def make_articulated(
     """
     parts = _check_args(preset, n_objects, n_points, n_frames, noise, noise_units,
                         non_rigid, n_key_shapes, outlier_fraction, camera)
+    _check_missing(missing_fraction, missing_pattern)
     rng = check_random_state(random_state)
     width, height = image_size
     extent = float(max(image_size))
@@ -223,10 +244,59 @@ def make_articulated(
     sigma = noise * extent if noise_units == "extent" else noise
     if sigma > 0:
         X = X + sigma * rng.normal(size=X.shape)
+    observed = _observed(X, missing_fraction, missing_pattern, rng)
+    X = np.where(np.repeat(observed, 2, axis=1), X, np.nan)
     return Bunch(
         X=X, labels=labels, part_names=names, chains=chains, joints=joints,
-        axes=axes, image_size=tuple(image_size), extent=extent,
+        axes=axes, observed=observed, image_size=tuple(image_size), extent=extent,
     )
+
+
+# Under "tracks", every track is seen in at least this fraction of the frames.
+_MIN_SEEN = 0.25
+
+
+def _observed(X, fraction, pattern, rng):
+    """(n_trajectories, n_frames) mask of the entries that stay observed."""
+    n_tracks, n_frames = X.shape[0], X.shape[1] // 2
+    if fraction == 0:
+        return np.ones((n_tracks, n_frames), dtype=bool)
+    if pattern == "random":
+        return rng.uniform(size=(n_tracks, n_frames)) >= fraction
+    if pattern == "occlusion":
+        return _occluded(X.reshape(n_tracks, n_frames, 2)[..., 0], fraction)
+    observed = np.ones((n_tracks, n_frames), dtype=bool)
+    longest = int((1 - _MIN_SEEN) * n_frames)
+    lengths = np.clip(np.rint(fraction * n_frames * rng.uniform(0.5, 1.5, n_tracks)), 0, longest)
+    for row, length in zip(observed, lengths.astype(int)):
+        # One stretch, or two: split the lost frames at a random point.
+        cut = rng.randint(0, length + 1) if rng.uniform() < 0.5 else length
+        for gap in (cut, length - cut):
+            if gap:
+                start = rng.randint(0, n_frames - gap + 1)
+                row[start:start + gap] = False
+        # Overlapping stretches lose less than asked: lose the rest at the end.
+        short = length - np.count_nonzero(~row)
+        if short > 0:
+            row[np.flatnonzero(row)[-short:]] = False
+    return observed
+
+
+def _occluded(x, fraction):
+    """Mask of a vertical band sweeping across ``x`` (tracks x frames), by width."""
+    n_frames = x.shape[1]
+    lo, hi = np.nanmin(x), np.nanmax(x)
+
+    def hidden(width):
+        # The band's centre travels from one side of the scene to the other.
+        centre = np.linspace(lo - width / 2, hi + width / 2, n_frames)
+        return np.abs(x - centre) < width / 2
+
+    low, high = 0.0, 2.0 * (hi - lo)
+    for _ in range(40):  # bisection on the width for the hidden fraction
+        width = (low + high) / 2
+        low, high = (width, high) if hidden(width).mean() < fraction else (low, width)
+    return ~hidden((low + high) / 2)
 
 
 def _deforming_points(shape, n_key_shapes, n_frames, extent, rng):
@@ -255,6 +325,20 @@ def _camera(kind, world, image_size, rng):
         return (P[..., :2] - centre[:2]) * (scale * distance / depth) + principal
 
     return perspective
+
+
+def _check_missing(fraction, pattern):
+    if not 0 <= fraction < 1:
+        raise ValueError(f"missing_fraction must be in [0, 1), got {fraction}.")
+    if fraction > 1 - _MIN_SEEN and pattern == "tracks":
+        raise ValueError(
+            f"missing_fraction={fraction} leaves tracks seen in fewer than "
+            f"{_MIN_SEEN:.0%} of the frames; use at most {1 - _MIN_SEEN}."
+        )
+    if pattern not in ("tracks", "occlusion", "random"):
+        raise ValueError(
+            f"missing_pattern must be 'tracks', 'occlusion' or 'random', got {pattern!r}."
+        )
 
 
 def _check_args(preset, n_objects, n_points, n_frames, noise, noise_units,
