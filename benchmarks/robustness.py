@@ -1,4 +1,4 @@
-"""Robustness curves on the synthetic person: noise and outlier trajectories.
+"""Robustness curves on the synthetic person: noise, outliers, missing data.
 
 For every point of each sweep, over ``--seeds`` scenes (10 parts x 20
 trajectories, 60 frames), prints the misclassification of the true inlier
@@ -6,9 +6,10 @@ tracks, the recall of the outliers (label -1) and the fraction of scenes
 whose chain is exactly right (the edge set, after matching parts):
 
 - noise from 0 to 2% of the image extent (12.8 px on 640 x 480);
-- outlier trajectories (random walks) from 0 to 30% of the tracks, at 1 px.
+- outlier trajectories (random walks) from 0 to 30% of the tracks, at 1 px;
+- missing entries (tracks lost and found) from 0 to 50%, at 1 px.
 
-With ``--plot FILE`` (matplotlib) it also draws both curves.
+With ``--plot FILE`` (matplotlib) it also draws the curves.
 
     python benchmarks/robustness.py --seeds 10 --plot robustness.png
 """
@@ -25,6 +26,7 @@ from skchain.metrics import chain_scores, outlier_recall, segmentation_error
 
 NOISE_FRACTIONS = (0.0, 0.0025, 0.005, 0.01, 0.015, 0.02)
 OUTLIER_FRACTIONS = (0.0, 0.05, 0.1, 0.2, 0.3)
+MISSING_FRACTIONS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
 
 
 def point(seeds, **scene_params):
@@ -64,16 +66,17 @@ def sweep(title, values, label, seeds, make_params):
     return np.array(rows, dtype=float)
 
 
-def plot(noise, outliers, path):
+def plot(noise, outliers, missing, path):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.4))
     for ax, rows, xlabel, scale in (
         (axes[0], noise, "noise (% of the image extent)", 100),
         (axes[1], outliers, "outlier trajectories (%)", 100),
+        (axes[2], missing, "missing entries, tracks lost (%)", 100),
     ):
         ax.plot(scale * rows[:, 0], rows[:, 3], "o-", label="exact chain (fraction of scenes)")
         ax.plot(scale * rows[:, 0], rows[:, 1], "s-", label="misclassification")
@@ -84,6 +87,7 @@ def plot(noise, outliers, path):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="center left")
     axes[1].legend(fontsize=8, loc="center left")
+    axes[2].legend(fontsize=8, loc="center left")
     fig.suptitle("synthetic person, KinematicChainEstimator(10)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -104,8 +108,12 @@ def main():
         f"outlier trajectories at 1 px ({args.seeds} seeds)", OUTLIER_FRACTIONS, "outlier fraction", seeds,
         lambda value: {"noise": 1.0, "outlier_fraction": value},
     )
+    missing = sweep(
+        f"missing entries (tracks lost and found) at 1 px ({args.seeds} seeds)", MISSING_FRACTIONS,
+        "missing fraction", seeds, lambda value: {"noise": 1.0, "missing_fraction": value},
+    )
     if args.plot:
-        plot(noise, outliers, args.plot)
+        plot(noise, outliers, missing, args.plot)
 
 
 if __name__ == "__main__":

@@ -33,15 +33,16 @@ def _builtin(random_state):
     return scene.X, scene.labels, name, scene.part_names
 
 
-def _load(path, complete_only):
+def _load(path, complete_only, segment_only):
     tracks = read_tracks(path)
     X, labels = tracks.X, tracks.labels
     gappy = np.isnan(X).any(axis=1)
-    if gappy.any():
+    if gappy.any() and (complete_only or segment_only):
         if not complete_only:
             raise ValueError(
-                f"{int(gappy.sum())} of {len(X)} tracks miss frames, which the estimators "
-                f"do not handle yet; pass --complete-only to keep the complete tracks."
+                f"{int(gappy.sum())} of {len(X)} tracks miss frames, which --segment-only "
+                f"(LocalSubspaceClustering) does not take; fit the chain without "
+                f"--segment-only, or pass --complete-only to keep the complete tracks."
             )
         X = X[~gappy]
         labels = None if labels is None else labels[~gappy]
@@ -146,7 +147,7 @@ def _parser():
     run.add_argument("-k", "--n-parts", type=_number_of_parts, help="number of parts, or 'auto' (default)")
     run.add_argument("--threshold", type=_threshold, default="auto")
     run.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")
-    run.set_defaults(segment_only=False, graphml=None, labels=None, complete_only=True, input=None)
+    run.set_defaults(segment_only=False, graphml=None, labels=None, complete_only=False, input=None)
     return parser
 
 
@@ -175,7 +176,7 @@ def main(argv=None):
         elif args.input is None:
             X, truth, name, names = _builtin(args.random_state)
         else:
-            X, truth, name, names = _load(args.input, args.complete_only)
+            X, truth, name, names = _load(args.input, args.complete_only, args.segment_only)
         n_parts = args.n_parts or (int(truth.max()) + 1 if truth is not None else "auto")
         start = time.perf_counter()
         with warnings.catch_warnings(record=True) as caught:

@@ -65,7 +65,7 @@ def test_errors_are_messages_not_tracebacks(tmp_path, capsys):
     assert "Cannot read" in capsys.readouterr().err
     X[0, 0] = np.nan
     np.save(tmp_path / "tracks.npy", X)
-    assert main([str(tmp_path / "tracks.npy"), "-k", "2"]) == 2
+    assert main([str(tmp_path / "tracks.npy"), "-k", "2", "--segment-only"]) == 2
     assert "miss frames" in capsys.readouterr().err
     assert main([str(tmp_path / "tracks.npy"), "-k", "2", "--complete-only", "--segment-only"]) == 0
     assert "99 trajectories" in capsys.readouterr().out
@@ -126,3 +126,10 @@ def test_bad_arguments_exit_with_a_message(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["fit"])
     assert "TRACKS" in capsys.readouterr().err
+
+
+def test_fit_takes_tracks_with_missing_frames(tmp_path, capsys):
+    scene = make_articulated("arm", noise=0.5, missing_fraction=0.3, random_state=0)
+    np.save(tmp_path / "gappy.npy", scene.X)
+    assert main([str(tmp_path / "gappy.npy"), "-k", "5"]) == 0
+    assert "1 chain(s) over 5 parts" in capsys.readouterr().out

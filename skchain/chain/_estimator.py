@@ -9,6 +9,9 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..cluster import ArticulatedMotionClustering
+from ..missing import complete_by_parts, observed_frames, read_gaps
+from ..missing._parts import observed_dimension, observed_residuals
+from ..subspace import subspace_basis
 from ..outliers import SubspaceRANSAC
 from ..subspace import distances_to_subspaces
 from ..subspace._distance import nearest_within, rms_norm
@@ -262,14 +265,27 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         -------
         self : object
         """
-        X, labels = self._segment(X)
+        X, gaps, labels = self._segment(X)
         self.outlier_rejector_ = self._make_outlier_rejector()
-        if self.outlier_rejector_ is not None:
-            labels = np.asarray(self.outlier_rejector_.fit(X, labels).labels_)
-        centred, self.image_origin_ = center_image(X)
-        dims_of = {
-            int(s): self._part_dim(centred[labels == s]) for s in np.unique(labels[labels >= 0])
-        }
+        labels = self._reject(gaps.filled, gaps.kept, labels)
+        centred, self.image_origin_ = center_image(gaps.filled)
+        if gaps.complete:
+            dims_of = self._part_dims(centred, labels)
+        else:
+            # Refill each part's gaps from its own motion subspace, fitted to
+            # what was observed: better than the neighbours' first fill. The
+            # segmentation is then redone on the refilled tracks, whose fills
+            # no longer carry the first fill's errors (at 1 px of noise and
+            # 30% lost, they were several times the noise).
+            origin = np.tile(self.image_origin_, X.shape[1] // 2)
+            start = centred
+            centred, dims_of = self._refill(X - origin, gaps, labels, start)
+            if self.segmenter_ is not None:
+                labels[gaps.kept] = self.segmenter_.fit(centred[gaps.kept] + origin).labels_
+                labels = self._reject(centred + origin, gaps.kept, labels)
+                centred, dims_of = self._refill(X - origin, gaps, labels, start)
+                labels = self._readmit(X - origin, gaps, labels, centred, dims_of)
+            X = centred + origin
         self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
         if self.segments_.size == 0:
@@ -283,6 +299,8 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             )
         sizes = np.array([np.count_nonzero(labels == s) for s in self.segments_])
         dims = np.array([dims_of[int(s)] for s in self.segments_])
+        shares = np.array([gaps.observed_share(labels == s) for s in self.segments_])
+        self.observed_shares_ = shares
 
         self.subspaces_ = motion_subspaces(centred, labels, self.segments_, dims)
         own_residuals = [
@@ -291,7 +309,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         ]
         self.residual_thresholds_ = self._training_residuals(own_residuals, rms_norm(centred))
         self.proximity_, self.second_proximity_ = proximity_matrices(self.subspaces_)
-        self.hull_gaps_ = hull_gap_matrix(centred, labels, self.segments_, dims)
+        self.hull_gaps_ = hull_gap_matrix(centred, labels, self.segments_, dims, gaps.observed)
         self.graph_ = proximity_graph(
             self.proximity_, self.second_proximity_, self.hull_gaps_, self.segments_, sizes, dims
         )
@@ -304,6 +322,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                 edge["axis_statistic"] = axis_statistic(
                     centred[labels == a], centred[labels == b],
                     self.subspaces_[index[a]], self.subspaces_[index[b]],
+                    (shares[index[a]], shares[index[b]]),
                 )
                 edge["type"] = "axis" if edge["axis_statistic"] < self.axis_cutoff else "joint"
                 edge["position"], axis_points = link_position(
@@ -315,20 +334,30 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         return self
 
     def _segment(self, X):
-        """Validated trajectories and the segmenter's labels (or the segment column)."""
+        """Validated trajectories, their gaps and the segmenter's labels (or the column's).
+
+        Trajectories observed in too few frames get label -1 and are not
+        shown to the segmenter; the others are shown with their gaps filled
+        (:func:`~skchain.missing.read_gaps`).
+        """
         if self.segmenter == "precomputed":
             self.segmenter_ = None
-            X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+            X = validate_data(
+                self, X, dtype=[np.float64, np.float32], ensure_min_samples=2,
+                ensure_all_finite="allow-nan",
+            )
             X, labels = split_segment_column(X.astype(np.float64, copy=False))
             check_even_columns(
                 X, what="X without its segment column (the last one)",
                 hint=" Did a SubspaceRANSAC step read y rather than the segment "
                 "column? Set its segments='column'.",
             )
-            warn_degenerate_trajectories(X)
-            return X, labels
-        X = validate_trajectories(self, X)
-        warn_degenerate_trajectories(X)
+            gaps = read_gaps(X)
+            warn_degenerate_trajectories(gaps.filled[gaps.kept])
+            return X, gaps, np.where(gaps.kept, labels, OUTLIER)
+        X = validate_trajectories(self, X, allow_nan=True)
+        gaps = read_gaps(X)
+        warn_degenerate_trajectories(gaps.filled[gaps.kept])
         if self.segmenter is None:
             if self.n_clusters is None:
                 raise ValueError(
@@ -340,7 +369,67 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             )
         else:
             self.segmenter_ = clone(self.segmenter)
-        return X, np.asarray(self.segmenter_.fit(X).labels_)
+        labels = np.full(len(X), OUTLIER)
+        labels[gaps.kept] = self.segmenter_.fit(gaps.filled[gaps.kept]).labels_
+        return X, gaps, labels
+
+    def _reject(self, X, kept, labels):
+        """Labels after the outlier rejector, fitted to the kept (long enough) rows."""
+        if self.outlier_rejector_ is not None:
+            labels = labels.copy()
+            labels[kept] = np.asarray(self.outlier_rejector_.fit(X[kept], labels[kept]).labels_)
+        return labels
+
+    def _part_dims(self, centred, labels):
+        return {int(s): self._part_dim(centred[labels == s]) for s in np.unique(labels[labels >= 0])}
+
+    def _refill(self, values, gaps, labels, start):
+        """Each part's gaps filled from its subspace fitted to the observed entries.
+
+        Returns the refilled centred trajectories and each part's dimension
+        (read from its observed entries with ``part_dim="auto"``,
+        :func:`~skchain.missing.observed_dimension`).
+        """
+        if self.part_dim == "auto":
+            weights = np.repeat(gaps.observed, 2, axis=1).astype(float)
+            dims_of = {
+                int(s): observed_dimension(
+                    values[labels == s], weights[labels == s], start[labels == s],
+                    self._part_dim, base_dim=RIGID_DIM,
+                )
+                for s in np.unique(labels[labels >= 0])
+            }
+        else:
+            dims_of = self._part_dims(start, labels)
+        return complete_by_parts(values, gaps.observed, labels, start, dims_of), dims_of
+
+    def _readmit(self, values, gaps, labels, centred, dims_of):
+        """Give back to their part the rejected tracks that fit it where they were seen.
+
+        The rejector judged the tracks with their gaps filled; a track
+        filled by the wrong part's model in the first round can look like
+        an outlier although what was observed of it fits a part well. A
+        rejected, long-enough track whose observed entries lie as close to
+        a part's subspace (fitted to observed entries) as the part's own
+        tracks do, within ``_OUTLIER_RMS`` times their root mean square,
+        joins that part; the others stay outliers.
+        """
+        rejected = np.flatnonzero(gaps.kept & (labels < 0))
+        parts = sorted(dims_of)
+        if rejected.size == 0 or not parts:
+            return labels
+        weights = np.repeat(gaps.observed, 2, axis=1).astype(float)
+        bases = [subspace_basis(centred[labels == s], dims_of[s]) for s in parts]
+        limits = []
+        for s, basis in zip(parts, bases):
+            own = observed_residuals(values[labels == s], weights[labels == s], [basis])[:, 0]
+            limits.append(_OUTLIER_RMS * np.sqrt(np.mean(own**2)))
+        residuals = observed_residuals(values[rejected], weights[rejected], bases)
+        nearest = np.argmin(residuals, axis=1)
+        fits = residuals[np.arange(rejected.size), nearest] <= np.asarray(limits)[nearest]
+        labels = labels.copy()
+        labels[rejected[fits]] = np.asarray(parts)[nearest[fits]]
+        return labels
 
     def _make_outlier_rejector(self):
         if self.outlier_rejector == "passthrough":
@@ -390,6 +479,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             if sharing_cost(
                 centred[labels == a], centred[labels == b],
                 self.subspaces_[index[a]], self.subspaces_[index[b]], 2,
+                (self.observed_shares_[index[a]], self.observed_shares_[index[b]]),
             ) < self.axis_cutoff
         ]
         if alike:
@@ -421,10 +511,18 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             thresholds.append(max(_OUTLIER_RMS * rms, farthest) + _ROUNDING * scale)
         return np.array(thresholds)
 
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        # NaN marks unobserved frames (skchain.missing); infinities are refused.
+        tags.input_tags.allow_nan = True
+        return tags
+
     def _trajectories(self, X):
         """Validated, centred trajectories of ``X`` and its segment column, if any."""
         check_is_fitted(self)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], reset=False, ensure_all_finite="allow-nan"
+        )
         X = X.astype(np.float64, copy=False)
         given = None
         if self.segmenter == "precomputed":
@@ -452,10 +550,29 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         centred, given = self._trajectories(X)
         if given is not None:
             return np.where(np.isin(given, self.segments_), given, OUTLIER)
-        distances = distances_to_subspaces(centred, self.subspaces_)
-        nearest, close = nearest_within(distances, centred, self.residual_thresholds_)
+        distances = self._distances(centred)
+        nearest, close = nearest_within(distances, np.nan_to_num(centred), self.residual_thresholds_)
         return np.where(close, self.segments_[nearest], OUTLIER)
+
+    def _distances(self, centred):
+        """Distance of each trajectory to each part's subspace.
+
+        A trajectory with gaps is measured on its observed frames and scaled
+        to all of them (its root-mean-square residual per free coordinate
+        times the free coordinates of a complete one), so that it compares
+        with ``residual_thresholds_``.
+        """
+        gappy = np.isnan(centred).any(axis=1)
+        if not gappy.any():
+            return distances_to_subspaces(centred, self.subspaces_)
+        observed_frames(centred)  # refuses half-observed frames
+        distances = distances_to_subspaces(np.nan_to_num(centred), self.subspaces_)
+        weights = (~np.isnan(centred[gappy])).astype(float)
+        rms = observed_residuals(centred[gappy], weights, self.subspaces_)
+        free = np.array([centred.shape[1] - basis.shape[1] for basis in self.subspaces_])
+        distances[gappy] = rms * np.sqrt(np.maximum(free, 1))
+        return distances
 
     def _score_geometry(self, X):
         centred, _ = self._trajectories(X)
-        return centred, distances_to_subspaces(centred, self.subspaces_)
+        return np.nan_to_num(centred), self._distances(centred)

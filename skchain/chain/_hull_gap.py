@@ -75,8 +75,22 @@ def hull_gap(rows_a, rows_b, dim_a=4, dim_b=4):
     return _gap_statistic(fits[0], fits[1], len(rows_a), len(rows_b), np.shape(rows_a)[1])
 
 
-def hull_gap_matrix(centred, labels, segments, dims):
-    """:func:`hull_gap` between every pair of parts, (n_segments, n_segments)."""
+def hull_gap_matrix(centred, labels, segments, dims, observed=None):
+    """:func:`hull_gap` between every pair of parts, (n_segments, n_segments).
+
+    ``observed`` (n_trajectories, n_frames), default all True, marks the
+    entries that were observed rather than filled in (:mod:`skchain.missing`).
+    Filled entries lie on the part's fit: they leave no residual, so only
+    observed ones count as degrees of freedom of the noise, and a frame
+    seen in fewer of a part's trajectories fixes its hull there less well,
+    so each coordinate of the gap is weighted by the inverse of its
+    variance, ``1 / n_a(f) + 1 / n_b(f)`` with ``n(f)`` the part's
+    trajectories observed in frame ``f``.
+    """
+    if observed is None:
+        observed = np.ones((centred.shape[0], centred.shape[1] // 2), dtype=bool)
+    counts = [np.repeat(observed[labels == segment].sum(axis=0), 2) for segment in segments]
+    shares = [float(observed[labels == segment].mean()) for segment in segments]
     fits = [
         _affine_fit(centred[labels == segment], int(dim) - 1)
         for segment, dim in zip(segments, dims)
@@ -87,20 +101,34 @@ def hull_gap_matrix(centred, labels, segments, dims):
     for i in range(len(segments)):
         for j in range(i + 1, len(segments)):
             gaps[i, j] = gaps[j, i] = _gap_statistic(
-                fits[i], fits[j], sizes[i], sizes[j], n_features
+                fits[i], fits[j], sizes[i], sizes[j], n_features, shares[i], shares[j],
+                counts[i], counts[j],
             )
     return gaps
 
 
-def _gap_statistic(fit_a, fit_b, n_a, n_b, n_features):
+def _gap_statistic(fit_a, fit_b, n_a, n_b, n_features, share_a=1.0, share_b=1.0,
+                   counts_a=None, counts_b=None):
     (mean_a, dirs_a, rss_a, energy_a), (mean_b, dirs_b, rss_b, energy_b) = fit_a, fit_b
     p_a, p_b = dirs_a.shape[1], dirs_b.shape[1]
-    dof = max(n_a - p_a - 1, 0) * (n_features - p_a) + max(n_b - p_b - 1, 0) * (n_features - p_b)
+    # Degrees of freedom of each fit's residual: its entries minus its
+    # parameters; filled entries are not data, so they come off the entries.
+    dof = sum(
+        max(n - p - 1, 0) * (n_features - p) - (1 - share) * n * n_features
+        for n, p, share in ((n_a, p_a, share_a), (n_b, p_b, share_b))
+    )
     # Noise-free parts leave rounding error as residual: floor the variance
     # relative to the parts' spread per coordinate.
     floor = _NOISE_FLOOR * (energy_a + energy_b) / ((n_a + n_b) * n_features)
     sigma2 = max((rss_a + rss_b) / max(dof, 1), floor, np.finfo(float).tiny)
-    coef, *_ = np.linalg.lstsq(np.hstack([dirs_a, -dirs_b]), mean_b - mean_a, rcond=None)
+    counts_a = np.full(n_features, float(n_a)) if counts_a is None else counts_a
+    counts_b = np.full(n_features, float(n_b)) if counts_b is None else counts_b
+    # Each coordinate's weight: the inverse variance of the two means there.
+    weight = 1.0 / (1.0 / np.maximum(counts_a, 1) + 1.0 / np.maximum(counts_b, 1))
+    root = np.sqrt(weight)
+    coef, *_ = np.linalg.lstsq(
+        root[:, None] * np.hstack([dirs_a, -dirs_b]), root * (mean_b - mean_a), rcond=None
+    )
     gap = (mean_a + dirs_a @ coef[:p_a]) - (mean_b + dirs_b @ coef[p_a:])
     complement = max(n_features - p_a - p_b, 1)
-    return float(gap @ gap / (sigma2 * (1 / n_a + 1 / n_b) * complement))
+    return float(np.sum(weight * gap**2) / (sigma2 * complement))

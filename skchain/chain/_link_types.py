@@ -7,7 +7,7 @@ import numpy as np
 _NOISE_FLOOR = 1e-10
 
 
-def axis_statistic(rows_a, rows_b, basis_a, basis_b):
+def axis_statistic(rows_a, rows_b, basis_a, basis_b, observed_shares=(1.0, 1.0)):
     """Cost of making two linked parts share a second direction, in noise units.
 
     Two parts linked by a joint share one direction of their motion
@@ -30,16 +30,20 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b):
         The two parts' trajectories, in the coordinates of the bases.
     basis_a, basis_b : ndarray of shape (n_features, d_a), (n_features, d_b)
         Orthonormal bases of their motion subspaces.
+    observed_shares : pair of float, default=(1.0, 1.0)
+        Fraction of each part's entries that were observed rather than
+        filled in (:mod:`skchain.missing`): filled entries lie on the fit,
+        so only observed ones count as degrees of freedom of the noise.
 
     Returns
     -------
     statistic : float
         ``inf`` when a subspace has a single dimension (no second angle).
     """
-    return sharing_cost(rows_a, rows_b, basis_a, basis_b, 1)
+    return sharing_cost(rows_a, rows_b, basis_a, basis_b, 1, observed_shares)
 
 
-def sharing_cost(rows_a, rows_b, basis_a, basis_b, index):
+def sharing_cost(rows_a, rows_b, basis_a, basis_b, index, observed_shares=(1.0, 1.0)):
     """What sharing their ``index``-th principal direction costs two parts, in noise units.
 
     :func:`axis_statistic` is ``index=1`` (the second direction, shared by
@@ -69,7 +73,8 @@ def sharing_cost(rows_a, rows_b, basis_a, basis_b, index):
     # Degrees of freedom of the residuals of two rank-d fits.
     free = max(
         sum(max(rows.shape[0] - basis.shape[1], 0) * (n_features - basis.shape[1])
-            for rows, basis in ((rows_a, basis_a), (rows_b, basis_b))),
+            - (1 - share) * rows.size
+            for rows, basis, share in zip((rows_a, rows_b), (basis_a, basis_b), observed_shares)),
         1,
     )
     mean_square = (np.sum(rows_a**2) + np.sum(rows_b**2)) / n_entries

@@ -6,7 +6,7 @@ import numpy as np
 from sklearn.utils.validation import validate_data
 
 
-def validate_trajectories(estimator, X, *, reset=True):
+def validate_trajectories(estimator, X, *, reset=True, allow_nan=False):
     """``validate_data`` for trajectories: float64, 2-D, an (x, y) pair per frame.
 
     Parameters
@@ -16,6 +16,9 @@ def validate_trajectories(estimator, X, *, reset=True):
     X : array-like of shape (n_trajectories, 2 * n_frames)
     reset : bool, default=True
         Whether to record ``n_features_in_`` (fit) or check it (predict).
+    allow_nan : bool, default=False
+        Accept ``NaN`` (unobserved frames, see :mod:`skchain.missing`);
+        infinities are refused either way.
 
     Returns
     -------
@@ -24,11 +27,12 @@ def validate_trajectories(estimator, X, *, reset=True):
     Raises
     ------
     ValueError
-        If ``X`` is not a finite 2-D array of at least 2 rows, or has an odd
-        number of columns.
+        If ``X`` is not a finite 2-D array of at least 2 rows (``NaN``
+        allowed with ``allow_nan``), or has an odd number of columns.
     """
     X = validate_data(
-        estimator, X, dtype=[np.float64, np.float32], ensure_min_samples=2, reset=reset
+        estimator, X, dtype=[np.float64, np.float32], ensure_min_samples=2, reset=reset,
+        ensure_all_finite="allow-nan" if allow_nan else True,
     )
     check_even_columns(X)
     return X.astype(np.float64, copy=False)

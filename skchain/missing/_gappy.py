@@ -1,0 +1,74 @@
+"""The one way every estimator reads trajectories that may have gaps."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._local import complete_locally
+from ._mask import drop_short_tracks, observed_frames
+
+
+@dataclass
+class GappyTrajectories:
+    """Trajectories with their observed frames and a complete first fill.
+
+    Attributes
+    ----------
+    observed : ndarray of bool, shape (n_trajectories, n_frames)
+    kept : ndarray of bool, shape (n_trajectories,)
+        Seen in at least :data:`MIN_OBSERVED_FRAMES` frames (all True when
+        nothing is missing).
+    filled : ndarray of shape (n_trajectories, 2 * n_frames)
+        Observed entries as given, the others from
+        :func:`complete_locally` (``X`` itself when nothing is missing).
+    """
+
+    observed: np.ndarray
+    kept: np.ndarray
+    filled: np.ndarray
+
+    @property
+    def complete(self):
+        return bool(self.observed.all())
+
+    def observed_share(self, rows):
+        """Fraction of the entries of ``rows`` (a mask or indices) that were observed."""
+        return float(self.observed[rows].mean())
+
+
+def read_gaps(X):
+    """Observed frames, the trajectories long enough to fit, and a first fill.
+
+    Parameters
+    ----------
+    X : ndarray of shape (n_trajectories, 2 * n_frames)
+        Validated with NaN allowed; ``NaN`` where a point was not observed.
+
+    Returns
+    -------
+    gappy : GappyTrajectories
+
+    Raises
+    ------
+    ValueError
+        If a frame has only one of x and y, ``X`` holds an infinity, or fewer
+        than two trajectories are observed long enough.
+    """
+    observed = observed_frames(X)
+    if observed.all():
+        return GappyTrajectories(observed, np.ones(len(X), dtype=bool), X)
+    kept = drop_short_tracks(observed)
+    filled = np.empty_like(X)
+    filled[kept] = complete_locally(X[kept], observed[kept])
+    # Too short to fit (labelled -1): each held at the mean of what was seen of
+    # it, or of everything if nothing was.
+    short = ~kept
+    if short.any():
+        points = X[short].reshape(np.count_nonzero(short), -1, 2)
+        seen = observed[short][..., None]
+        count = seen.sum(axis=1)
+        everything = np.nanmean(X.reshape(len(X), -1, 2), axis=(0, 1))
+        centre = np.where(count > 0, np.where(seen, points, 0.0).sum(axis=1) / np.maximum(count, 1),
+                          everything)
+        filled[short] = np.where(seen, points, centre[:, None]).reshape(np.count_nonzero(short), -1)
+    return GappyTrajectories(observed, kept, filled)

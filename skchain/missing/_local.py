@@ -1,0 +1,132 @@
+"""Fill unobserved frames from each trajectory's neighbours in the image.
+
+Under an affine camera the trajectories of a rigid part lie in a
+3-dimensional affine subspace (4-dimensional linear, with translation), and
+points near each other in the image mostly belong to the same part. So a
+trajectory's unobserved frames can be read off the affine subspace of its
+image neighbours, at the coefficients that fit its observed frames: the
+segmentation's own local-subspace model, fitted to what was seen. The
+neighbours' gaps are filled the same way, so the fills are refined
+together, a few rounds of expectation-maximisation of local models.
+"""
+
+import numpy as np
+
+# Local affine model: a mean and 3 directions (a rigid part's affine hull).
+_AFFINE_DIM = 3
+
+# Two trajectories seen together in fewer frames than this are not compared.
+_MIN_OVERLAP = 4
+
+
+def overlap_distances(points, observed, min_overlap=_MIN_OVERLAP):
+    """Root-mean-square image distance of every pair over the frames both are seen.
+
+    Parameters
+    ----------
+    points : ndarray of shape (n_trajectories, n_frames, 2)
+        Image points, any value where unobserved.
+    observed : ndarray of bool, shape (n_trajectories, n_frames)
+    min_overlap : int
+        Pairs seen together in fewer frames are infinitely far apart.
+
+    Returns
+    -------
+    distances : ndarray of shape (n_trajectories, n_trajectories)
+        Infinite on the diagonal.
+    """
+    m = observed.astype(float)
+    p = np.where(observed[..., None], points, 0.0)
+    squares = np.sum(p**2, axis=2)
+    # sum_f m_if m_jf |p_if - p_jf|^2, three matrix products.
+    total = squares @ m.T + m @ squares.T - 2 * (p[..., 0] @ p[..., 0].T + p[..., 1] @ p[..., 1].T)
+    common = m @ m.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distances = np.sqrt(np.maximum(total, 0.0) / common)
+    distances[common < min_overlap] = np.inf
+    np.fill_diagonal(distances, np.inf)
+    return distances
+
+
+def _hold_nearest(points, observed):
+    """Each unobserved frame takes the track's value at its nearest observed frame."""
+    n_frames = observed.shape[1]
+    frames = np.arange(n_frames)
+    # Index of the last observed frame at or before f, and the next at or after.
+    before = np.maximum.accumulate(np.where(observed, frames, -1), axis=1)
+    after = np.minimum.accumulate(np.where(observed, frames, n_frames)[:, ::-1], axis=1)[:, ::-1]
+    use_after = (before < 0) | ((after < n_frames) & (after - frames < frames - before))
+    source = np.where(use_after, np.minimum(after, n_frames - 1), np.maximum(before, 0))
+    return np.take_along_axis(points, source[..., None], axis=1)
+
+
+def _initial_fill(points, observed, neighbours):
+    """Neighbours' motion, shifted by their mean offset over the common frames."""
+    m = observed[neighbours]  # (P, k, F)
+    both = m & observed[:, None, :]
+    shift = np.sum(np.where(both[..., None], points[:, None] - points[neighbours], 0.0), axis=2)
+    shift /= np.maximum(both.sum(axis=2), 1)[..., None]
+    moved = points[neighbours] + shift[:, :, None]  # (P, k, F, 2)
+    seen = m.sum(axis=1)
+    guess = np.sum(np.where(m[..., None], moved, 0.0), axis=1) / np.maximum(seen, 1)[..., None]
+    held = _hold_nearest(points, observed)
+    guess = np.where((seen > 0)[..., None], guess, held)
+    return np.where(observed[..., None], points, guess)
+
+
+def complete_locally(X, observed, *, n_neighbors=8, n_iter=5):
+    """Fill every unobserved frame from the affine subspace of image neighbours.
+
+    Parameters
+    ----------
+    X : ndarray of shape (n_trajectories, 2 * n_frames)
+        Trajectories, ``NaN`` where unobserved.
+    observed : ndarray of bool, shape (n_trajectories, n_frames)
+        From :func:`observed_frames`.
+    n_neighbors : int, default=8
+        Image neighbours whose affine subspace fills a trajectory (the
+        nearest over the frames both are seen; at least 4 for a 3-D affine
+        hull).
+    n_iter : int, default=5
+        Rounds of refitting every local subspace to the current fills. More
+        rounds do not help: near a link a neighbourhood mixes two parts,
+        and its fills feed each other's models until they drift (measured
+        on the synthetic person at 0.5 px: the worst part's fill error is
+        5.7 px after 5 rounds, 30 px after 15).
+
+    Returns
+    -------
+    completed : ndarray of shape (n_trajectories, 2 * n_frames)
+        Observed entries unchanged, the others filled.
+    """
+    n_tracks, n_frames = observed.shape
+    points = np.where(observed[..., None], X.reshape(n_tracks, n_frames, 2), 0.0)
+    if observed.all():
+        return points.reshape(n_tracks, -1)
+    distances = overlap_distances(points, observed)
+    k = int(min(n_neighbors, n_tracks - 1))
+    neighbours = np.argpartition(distances, k - 1, axis=1)[:, :k]
+    filled = _initial_fill(points, observed, neighbours).reshape(n_tracks, -1)
+    weights = np.repeat(observed, 2, axis=1).astype(float)
+    values = points.reshape(n_tracks, -1)
+    dim = min(_AFFINE_DIM, k - 1)
+    for _ in range(n_iter):
+        local = filled[neighbours]  # (P, k, 2F)
+        mean = local.mean(axis=1)
+        _, spread, directions = np.linalg.svd(local - mean[:, None], full_matrices=False)
+        # Probabilistic PCA of the neighbours: a direction's coefficient is
+        # shrunk by how weak it is against the noise left beyond the model,
+        # so a trajectory that does not fit (another part's, near a link)
+        # cannot be extrapolated far along a direction made of noise.
+        variance = spread[:, :dim] ** 2 / k
+        noise = np.sum(spread[:, dim:] ** 2, axis=1) / (k * max(values.shape[1] - dim, 1))
+        noise = np.maximum(noise, 1e-12 * variance[:, 0]) + 1e-300
+        directions = directions[:, :dim]
+        weighted = directions * weights[:, None, :]
+        gram = weighted @ directions.transpose(0, 2, 1)
+        gram += (noise[:, None] / variance)[..., None] * np.eye(dim)
+        target = np.einsum("pdc,pc->pd", weighted, values - mean)
+        coefficients = np.linalg.solve(gram, target[..., None])[..., 0]
+        model = mean + np.einsum("pd,pdc->pc", coefficients, directions)
+        filled = np.where(weights > 0, values, model)
+    return filled

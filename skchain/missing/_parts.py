@@ -1,0 +1,178 @@
+"""Fit each part's motion subspace to its observed entries only, and fill the rest.
+
+With the segmentation known, a part's trajectories (centred image
+coordinates) are a low-rank matrix ``R ~ C B^T``: ``B`` the part's motion
+subspace over all frames (2 * n_frames x dim), ``C`` one coefficient vector
+per trajectory. Alternating least squares over the observed entries fits
+both (Wiberg's and Buchanan & Fitzgibbon's "PowerFactorization" family).
+
+Two rescues keep it well-posed where the data say little:
+
+- a trajectory seen only while its part barely moves does not determine
+  all its coefficients, so each coefficient vector is shrunk towards the
+  part's typical one (a Gaussian prior fitted to the part's coefficients,
+  weighted by the residual noise, as probabilistic PCA with missing data
+  does): it becomes "a typical point of the part, consistent with what was
+  seen";
+- a frame seen in fewer trajectories of the part than its dimension does
+  not determine the part's motion there, so that frame keeps the motion of
+  the starting fill (the neighbours' completion).
+"""
+
+import numpy as np
+
+
+def _solve(gram, target):
+    """Batched symmetric solves with a relative ridge against rank deficiency."""
+    dim = gram.shape[-1]
+    ridge = 1e-10 * np.trace(gram, axis1=-2, axis2=-1)[..., None, None] + 1e-300
+    return np.linalg.solve(gram + ridge * np.eye(dim), target[..., None])[..., 0]
+
+
+def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
+    """A ``dim``-dimensional subspace fitted to the observed entries of ``rows``.
+
+    Parameters
+    ----------
+    rows : ndarray of shape (n_rows, n_features)
+        Values, anything where unobserved.
+    weights : ndarray of shape (n_rows, n_features)
+        1 where observed, 0 where not.
+    start : ndarray of shape (n_rows, n_features)
+        A complete first guess (observed entries equal to ``rows``).
+    dim : int
+        Subspace dimension.
+    n_iter : int, default=30
+        Alternations.
+
+    Returns
+    -------
+    basis : ndarray of shape (n_features, dim)
+        Orthonormal.
+    completed : ndarray of shape (n_rows, n_features)
+        ``rows`` where observed, the fitted model elsewhere.
+    """
+    dim = int(min(dim, *rows.shape))
+    basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
+    values = np.where(weights > 0, rows, 0.0)
+    # Frames (features) seen by too few rows keep the starting fill's motion.
+    determined = weights.sum(axis=0) > dim
+    coefficients = start @ basis
+    # The coefficients' spread about their mean: the prior's covariance. Each
+    # round adds back what shrinking took away (the posterior covariance, as
+    # EM does), or the prior would tighten round after round.
+    uncertainty = np.zeros((dim, dim))
+    for _ in range(n_iter):
+        residual = weights * (values - coefficients @ basis.T)
+        noise = np.sum(residual**2) / max(weights.sum() - dim * (rows.shape[0] + rows.shape[1]), 1.0)
+        mean = coefficients.mean(axis=0)
+        deviations = coefficients - mean
+        spread = deviations.T @ deviations / len(rows) + uncertainty
+        spread += 1e-12 * np.trace(spread) * np.eye(dim) + 1e-300 * np.eye(dim)
+        precision = noise * np.linalg.inv(spread)
+        weighted = basis.T[None] * weights[:, None, :]  # (n, dim, features)
+        gram = weighted @ basis + precision
+        target = np.einsum("ndf,nf->nd", weighted, values) + precision @ mean
+        coefficients = _solve(gram, target)
+        uncertainty = noise * np.mean(np.linalg.inv(gram), axis=0)
+        gram_b = np.einsum("nf,nd,ne->fde", weights, coefficients, coefficients)
+        target_b = np.einsum("nf,nf,nd->fd", weights, values, coefficients)
+        basis = np.where(determined[:, None], _solve(gram_b, target_b), basis)
+        # Re-orthonormalise, carrying the coefficients along.
+        q, r = np.linalg.qr(basis)
+        basis, coefficients = q, coefficients @ r.T
+        uncertainty = r @ uncertainty @ r.T
+    completed = np.where(weights > 0, rows, coefficients @ basis.T)
+    return basis, completed
+
+
+def complete_by_parts(X, observed, labels, start, dims):
+    """Fill each part's unobserved entries from its own motion subspace.
+
+    Parameters
+    ----------
+    X : ndarray of shape (n_trajectories, 2 * n_frames)
+        ``NaN`` where unobserved.
+    observed : ndarray of bool, shape (n_trajectories, n_frames)
+    labels : ndarray of shape (n_trajectories,)
+        Part of each trajectory; -1 (outliers) keep ``start``.
+    start : ndarray of shape (n_trajectories, 2 * n_frames)
+        A complete first guess, such as :func:`complete_locally`'s.
+    dims : dict
+        Subspace dimension of each part label.
+
+    Returns
+    -------
+    completed : ndarray of shape (n_trajectories, 2 * n_frames)
+    """
+    weights = np.repeat(observed, 2, axis=1).astype(float)
+    completed = start.copy()
+    for label, dim in dims.items():
+        rows = labels == label
+        _, completed[rows] = fit_observed_subspace(X[rows], weights[rows], start[rows], dim)
+    return completed
+
+
+def observed_dimension(rows, weights, start, dimension, *, base_dim, random_state=0):
+    """A part's motion dimension read from its observed entries.
+
+    A rank test on filled-in rows is fooled both ways: fills that lie on a
+    model have no noise, which lowers the noise floor the test measures,
+    and errors of a first fill look like structure. So the part is fitted
+    at ``base_dim`` (4, rigid), its fills are given noise of the residual's
+    level, and ``dimension`` (for example
+    :func:`~skchain.subspace.motion_dimension`) reads the result: structure
+    beyond ``base_dim`` in the observed entries still shows, the fills'
+    does not.
+
+    Parameters
+    ----------
+    rows, weights, start : as in :func:`fit_observed_subspace`
+    dimension : callable
+        Maps complete rows to a dimension.
+    base_dim : int
+        Dimension of the first fit.
+    random_state : int, default=0
+        Seed of the noise put on the fills (the result is deterministic).
+
+    Returns
+    -------
+    dim : int
+    """
+    basis, completed = fit_observed_subspace(rows, weights, start, base_dim)
+    observed = weights > 0
+    residual = (completed - (completed @ basis) @ basis.T)[observed]
+    dof = max(observed.sum() - base_dim * sum(rows.shape), 1)
+    sigma = np.sqrt(np.sum(residual**2) / dof)
+    rng = np.random.default_rng(random_state)
+    noisy = np.where(observed, completed, completed + sigma * rng.standard_normal(rows.shape))
+    return int(dimension(noisy))
+
+
+def observed_residuals(rows, weights, bases):
+    """Root-mean-square residual of each row's observed entries to each subspace.
+
+    Each row's coefficients are fitted to its observed entries only; the
+    residual energy is divided by the observed entries left over after the
+    fit, so rows seen in different frames compare.
+
+    Parameters
+    ----------
+    rows : ndarray of shape (n_rows, n_features)
+    weights : ndarray of shape (n_rows, n_features)
+        1 where observed, 0 where not.
+    bases : sequence of ndarray of shape (n_features, dim_k)
+
+    Returns
+    -------
+    residuals : ndarray of shape (n_rows, n_bases)
+    """
+    values = np.where(weights > 0, rows, 0.0)
+    out = np.empty((len(rows), len(bases)))
+    for k, basis in enumerate(bases):
+        weighted = basis.T[None] * weights[:, None, :]
+        coefficients = _solve(weighted @ basis, np.einsum("ndf,nf->nd", weighted, values))
+        residual = weights * (values - coefficients @ basis.T)
+        free = np.maximum(weights.sum(axis=1) - basis.shape[1], 1)
+        out[:, k] = np.sqrt(np.sum(residual**2, axis=1) / free)
+    return out
