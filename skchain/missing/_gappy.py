@@ -21,6 +21,14 @@ class GappyTrajectories:
     filled : ndarray of shape (n_trajectories, 2 * n_frames)
         Observed entries as given, the others from
         :func:`complete_locally` (``X`` itself when nothing is missing).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.missing import read_gaps
+    >>> X = np.tile(np.arange(20.0), (3, 1)) + np.arange(3.0)[:, None]
+    >>> read_gaps(X).complete
+    True
     """
 
     observed: np.ndarray
@@ -53,6 +61,15 @@ def read_gaps(X):
     ValueError
         If a frame has only one of x and y, ``X`` holds an infinity, or fewer
         than two trajectories are observed long enough.
+
+    Examples
+    --------
+    >>> from skchain.datasets import make_articulated
+    >>> from skchain.missing import read_gaps
+    >>> scene = make_articulated("arm", missing_fraction=0.3, random_state=0)
+    >>> gaps = read_gaps(scene.X)
+    >>> gaps.complete, bool(gaps.kept.all()), round(gaps.observed_share(gaps.kept), 1)
+    (False, True, 0.7)
     """
     observed = observed_frames(X)
     if observed.all():

@@ -34,6 +34,16 @@ def overlap_distances(points, observed, min_overlap=_MIN_OVERLAP):
     -------
     distances : ndarray of shape (n_trajectories, n_trajectories)
         Infinite on the diagonal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.missing import overlap_distances
+    >>> points = np.zeros((2, 5, 2)); points[1] += [3.0, 4.0]
+    >>> observed = np.ones((2, 5), dtype=bool)
+    >>> overlap_distances(points, observed)
+    array([[inf,  5.],
+           [ 5., inf]])
     """
     m = observed.astype(float)
     p = np.where(observed[..., None], points, 0.0)
@@ -98,6 +108,17 @@ def complete_locally(X, observed, *, n_neighbors=8, n_iter=5):
     -------
     completed : ndarray of shape (n_trajectories, 2 * n_frames)
         Observed entries unchanged, the others filled.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.datasets import make_articulated
+    >>> from skchain.missing import complete_locally
+    >>> scene = make_articulated("arm", missing_fraction=0.3, random_state=0)
+    >>> truth = make_articulated("arm", random_state=0).X
+    >>> filled = complete_locally(scene.X, scene.observed)
+    >>> bool(np.sqrt(np.mean((filled - truth) ** 2)) < 0.01 * scene.extent)
+    True
     """
     n_tracks, n_frames = observed.shape
     points = np.where(observed[..., None], X.reshape(n_tracks, n_frames, 2), 0.0)

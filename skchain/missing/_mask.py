@@ -72,6 +72,18 @@ def drop_short_tracks(observed, min_frames=MIN_OBSERVED_FRAMES):
     ------
     ValueError
         If fewer than two trajectories are kept.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.missing import drop_short_tracks
+    >>> observed = np.array([[True] * 10, [True] * 9 + [False], [True] * 3 + [False] * 7])
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")  # it warns about the third track
+    ...     kept = drop_short_tracks(observed)
+    >>> kept
+    array([ True,  True, False])
     """
     need = min(min_frames, observed.shape[1])
     seen = observed.sum(axis=1)

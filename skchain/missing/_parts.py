@@ -51,6 +51,17 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
         Orthonormal.
     completed : ndarray of shape (n_rows, n_features)
         ``rows`` where observed, the fitted model elsewhere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.missing import fit_observed_subspace
+    >>> rng = np.random.default_rng(0)
+    >>> rows = rng.normal(size=(20, 2)) @ rng.normal(size=(2, 12))
+    >>> weights = (rng.uniform(size=rows.shape) > 0.3).astype(float)
+    >>> basis, completed = fit_observed_subspace(rows, weights, np.where(weights > 0, rows, 0), 2)
+    >>> bool(np.allclose(completed, rows, atol=1e-6))
+    True
     """
     dim = int(min(dim, *rows.shape))
     basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
@@ -104,6 +115,19 @@ def complete_by_parts(X, observed, labels, start, dims):
     Returns
     -------
     completed : ndarray of shape (n_trajectories, 2 * n_frames)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.datasets import make_articulated
+    >>> from skchain.missing import complete_by_parts, complete_locally
+    >>> scene = make_articulated("arm", missing_fraction=0.3, random_state=0)
+    >>> start = complete_locally(scene.X, scene.observed)
+    >>> filled = complete_by_parts(scene.X, scene.observed, scene.labels, start,
+    ...                            {k: 4 for k in range(5)})
+    >>> truth = make_articulated("arm", random_state=0).X
+    >>> bool(np.abs(filled - truth).max() < 1e-6 * scene.extent)
+    True
     """
     weights = np.repeat(observed, 2, axis=1).astype(float)
     completed = start.copy()
