@@ -9,11 +9,10 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..cluster import ArticulatedMotionClustering
-from ..missing import complete_by_parts, observed_frames, read_gaps
+from ..missing import fit_observed_subspace, observed_frames, read_gaps
 from ..missing._parts import observed_dimension, observed_residuals
-from ..subspace import subspace_basis
 from ..outliers import SubspaceRANSAC
-from ..subspace import distances_to_subspaces
+from ..subspace import distances_to_subspaces, subspace_basis
 from ..subspace._distance import nearest_within, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._scoring import SubspaceScoreMixin
@@ -278,13 +277,13 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             # no longer carry the first fill's errors (at 1 px of noise and
             # 30% lost, they were several times the noise).
             origin = np.tile(self.image_origin_, X.shape[1] // 2)
-            start = centred
-            centred, dims_of = self._refill(X - origin, gaps, labels, start)
+            values, start = X - origin, centred
+            centred, dims_of = self._refill(values, gaps, labels, start)
             if self.segmenter_ is not None:
                 labels[gaps.kept] = self.segmenter_.fit(centred[gaps.kept] + origin).labels_
                 labels = self._reject(centred + origin, gaps.kept, labels)
-                centred, dims_of = self._refill(X - origin, gaps, labels, start)
-                labels = self._readmit(X - origin, gaps, labels, centred, dims_of)
+                centred, dims_of = self._refill(values, gaps, labels, start)
+                labels = self._readmit(values, gaps, labels, centred, dims_of)
             X = centred + origin
         self.labels_ = labels = _drop_small_parts(labels, dims_of)
         self.segments_ = np.unique(labels[labels >= 0])
@@ -388,20 +387,25 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
 
         Returns the refilled centred trajectories and each part's dimension
         (read from its observed entries with ``part_dim="auto"``,
-        :func:`~skchain.missing.observed_dimension`).
+        :func:`~skchain.missing.observed_dimension`, whose rigid fit is the
+        refill when the part is rigid).
         """
-        if self.part_dim == "auto":
-            weights = np.repeat(gaps.observed, 2, axis=1).astype(float)
-            dims_of = {
-                int(s): observed_dimension(
-                    values[labels == s], weights[labels == s], start[labels == s],
-                    self._part_dim, base_dim=RIGID_DIM,
-                )
-                for s in np.unique(labels[labels >= 0])
-            }
-        else:
-            dims_of = self._part_dims(start, labels)
-        return complete_by_parts(values, gaps.observed, labels, start, dims_of), dims_of
+        weights = gaps.weights
+        refilled, dims_of = start.copy(), {}
+        for segment in np.unique(labels[labels >= 0]):
+            rows = labels == segment
+            part = values[rows], weights[rows], start[rows]
+            filled = None
+            if self.part_dim == "auto":
+                dim, filled = observed_dimension(*part, self._part_dim, base_dim=RIGID_DIM)
+                if dim != RIGID_DIM:
+                    filled = None
+            else:
+                dim = self.part_dim
+            if filled is None:
+                filled = fit_observed_subspace(*part, dim)[1]
+            refilled[rows], dims_of[int(segment)] = filled, dim
+        return refilled, dims_of
 
     def _readmit(self, values, gaps, labels, centred, dims_of):
         """Give back to their part the rejected tracks that fit it where they were seen.
@@ -418,7 +422,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         parts = sorted(dims_of)
         if rejected.size == 0 or not parts:
             return labels
-        weights = np.repeat(gaps.observed, 2, axis=1).astype(float)
+        weights = gaps.weights
         bases = [subspace_basis(centred[labels == s], dims_of[s]) for s in parts]
         limits = []
         for s, basis in zip(parts, bases):

@@ -39,6 +39,11 @@ class GappyTrajectories:
     def complete(self):
         return bool(self.observed.all())
 
+    @property
+    def weights(self):
+        """(n_trajectories, 2 * n_frames) floats: 1 where observed, 0 where not."""
+        return np.repeat(self.observed, 2, axis=1).astype(float)
+
     def observed_share(self, rows):
         """Fraction of the entries of ``rows`` (a mask or indices) that were observed."""
         return float(self.observed[rows].mean())

@@ -162,6 +162,8 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
     Returns
     -------
     dim : int
+    completed : ndarray of shape (n_rows, n_features)
+        The fit at ``base_dim``, the part's refill when ``dim == base_dim``.
     """
     basis, completed = fit_observed_subspace(rows, weights, start, base_dim)
     observed = weights > 0
@@ -170,7 +172,7 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
     sigma = np.sqrt(np.sum(residual**2) / dof)
     rng = np.random.default_rng(random_state)
     noisy = np.where(observed, completed, completed + sigma * rng.standard_normal(rows.shape))
-    return int(dimension(noisy))
+    return int(dimension(noisy)), completed
 
 
 def observed_residuals(rows, weights, bases):
