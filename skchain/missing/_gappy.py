@@ -1,4 +1,4 @@
-"""The one way every estimator reads trajectories that may have gaps."""
+"""How the chain estimator reads trajectories that may have gaps."""
 
 from dataclasses import dataclass
 
