@@ -8,6 +8,7 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import distances_to_subspaces, subspace_basis
+from ..subspace._rank import rank_from_singular_values
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._threads import serial_if_small
 from ..utils._validation import (
@@ -17,6 +18,7 @@ from ..utils._validation import (
 )
 from ._n_clusters import residual_n_clusters
 from ._refinement import MAD_TO_SIGMA
+from ._sparse_graph import AFFINITY_GRAPHS, blocks, nearest_rows, self_first, strongest_graph, use_sparse
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
 # (neighbours, affinity scale) of the ensemble members; the labelling with
@@ -35,6 +37,20 @@ _BISECTIONS = 64
 # Entries of the largest temporary the residual affinity builds at once.
 _BLOCK_ENTRIES = 2**22
 
+# Directions beyond dim * n_parts the sparse path keeps (see
+# principal_coordinates).
+_RANK_MARGIN = 10
+
+# Segments larger than this skip the leave-one-out residual: one row among
+# so many cannot turn a direction of the fit towards itself, and the exact
+# downdate costs O(rows * features * dim) per bisection step (15 of 38 s of
+# a 10,000-trajectory fit).
+_LOO_MAX_ROWS = 200
+
+# A neighbourhood's singular value below this fraction of its largest is
+# rounding error: a Gram eigenvalue carries half the digits of an SVD's.
+_GRAM_RTOL = 1e-6
+
 
 def mean_image_distances(X):
     """Mean image distance between every pair of trajectories, over the frames."""
@@ -47,7 +63,98 @@ def mean_image_distances(X):
     return distances / points.shape[1]
 
 
-def residual_affinity(X, image_distances, n_neighbors, dim, scale):
+def principal_coordinates(X, rank):
+    """Coordinates of the rows on the ``rank`` leading right singular vectors of ``X``.
+
+    The sparse path works in this space: every part's motion subspace lies
+    in the span of ``X``'s leading directions (at most 4 per part), and the
+    rest is noise, so fits and residuals cost ``rank`` instead of
+    ``n_features`` per row. Returns the coordinates and each row's squared
+    norm outside them, which residuals add back.
+    """
+    rank = min(rank, X.shape[1])
+    _, axes = np.linalg.eigh(X.T @ X)
+    coords = X @ axes[:, ::-1][:, :rank]
+    outside = np.maximum(np.einsum("ij,ij->i", X, X) - np.einsum("ij,ij->i", coords, coords), 0.0)
+    return coords, outside
+
+
+def image_order(image_distances):
+    """Every row's trajectories by image distance, nearest first, itself in column 0."""
+    return self_first(np.argsort(image_distances, axis=1, kind="stable"))
+
+
+def image_neighbours(X, n_neighbors, *, n_jobs=None):
+    """Each trajectory's ``n_neighbors`` nearest trajectories in the image, itself first.
+
+    The sparse path's stand-in for :func:`image_order`: distance is the
+    root mean square over frames (Euclidean distance of rows over
+    ``sqrt(n_frames)``), measured on the rows' leading principal
+    coordinates, those above the noise's singular values
+    (Gavish-Donoho): the rest is noise, nearly the same for every pair,
+    and a tree search in the few dimensions left prunes well.
+
+    Returns
+    -------
+    order : ndarray of shape (n_samples, n_neighbors + 1)
+    """
+    centred = X - X.mean(axis=0)
+    # Principal axes from the small Gram matrix: one product, no n x n.
+    variances, axes = np.linalg.eigh(centred.T @ centred)
+    singular_values = np.sqrt(np.maximum(variances[::-1], 0.0))
+    rank = rank_from_singular_values(singular_values, X.shape, method="noise")
+    coords = centred @ axes[:, ::-1][:, : max(rank, 3)]
+    n_neighbors = min(n_neighbors, X.shape[0] - 1)
+    return self_first(nearest_rows(coords, n_neighbors + 1, n_jobs=n_jobs))
+
+
+def _inlier_neighbours(order, inliers, width):
+    """The inliers' neighbour lists without the outliers, renumbered; None if some get too short.
+
+    Outliers are few, so dropping them from the lists keeps most of each
+    and spares a second search. A list that loses more than a fifth of its
+    entries (outliers bunched together) asks for a new search instead.
+    """
+    kept = order[inliers]
+    is_inlier = inliers[kept]
+    n_kept = int(is_inlier.sum(axis=1).min())
+    if n_kept < max(2, int(0.8 * width)) + 1:
+        return None
+    # Inlier entries first, each row in its original (distance) order.
+    moved = np.argsort(~is_inlier, axis=1, kind="stable")[:, :n_kept]
+    renumber = np.cumsum(inliers) - 1
+    return renumber[np.take_along_axis(kept, moved, axis=1)]
+
+
+def neighbourhood_bases(X, neighbourhoods, dim):
+    """Orthonormal basis of the ``dim`` leading right singular vectors of each neighbourhood.
+
+    ``X[neighbourhoods[i]]`` is a few rows (``m``) by many columns, so the
+    basis comes from the eigenvectors of its ``m x m`` Gram matrix, ``v =
+    H.T u / s``: 4x faster than a batched SVD of the rows (measured on
+    10,000 neighbourhoods of 21 rows by 200 columns: 0.7 s against 2.7 s).
+    Directions whose singular value is rounding error next to the largest
+    are left out (zero rows), where an SVD would return arbitrary ones.
+
+    Returns
+    -------
+    bases : ndarray of shape (n, dim, n_features)
+    """
+    n_rows, size = neighbourhoods.shape
+    dim = min(dim, size)
+    bases = np.empty((n_rows, dim, X.shape[1]))
+    for rows in blocks(n_rows, size * X.shape[1]):
+        hoods = X[neighbourhoods[rows]]  # (b, m, n_features)
+        values, vectors = np.linalg.eigh(hoods @ np.swapaxes(hoods, 1, 2))
+        values, vectors = values[:, ::-1][:, :dim], vectors[:, :, ::-1][:, :, :dim]
+        s = np.sqrt(np.maximum(values, 0.0))
+        live = s > _GRAM_RTOL * s[:, :1]
+        scale = np.divide(1.0, s, out=np.zeros_like(s), where=live)
+        bases[rows] = np.swapaxes(vectors * scale[:, None, :], 1, 2) @ hoods
+    return bases
+
+
+def residual_affinity(X, order, n_neighbors, dim, scale):
     """Affinity from how well each trajectory fits the other's local motion model.
 
     Every trajectory gets a ``dim``-dimensional subspace fitted to it and its
@@ -56,11 +163,10 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
     ``exp(-(r[i, j]**2 + r[j, i]**2) / (2 * scale**2 * sigma**2))`` with
     ``sigma**2`` the median squared residual of trajectories to their own
     neighbourhoods' models: an inlier scale measured on the data.
+    ``order`` lists every row's trajectories by image distance
+    (:func:`image_order`).
     """
-    order = np.argsort(image_distances, axis=1, kind="stable")
-    hoods = X[order[:, : n_neighbors + 1]]
-    _, _, vt = np.linalg.svd(hoods, full_matrices=False)
-    bases = vt[:, :dim]  # (n, dim, n_features)
+    bases = neighbourhood_bases(X, order[:, : n_neighbors + 1], dim)  # (n, dim, n_features)
     sq_norms = np.einsum("ij,ij->i", X, X)
     r2 = np.empty((len(X), len(X)))
     # Blocks of models at a time: the coordinates of every row in every
@@ -71,6 +177,14 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
         r2[start:start + step] = sq_norms[None, :] - np.einsum("ijd,ijd->ij", coords, coords)
     np.maximum(r2, 0.0, out=r2)
     own = np.take_along_axis(r2, order[:, 1 : n_neighbors + 1], axis=1)
+    sigma2 = _inlier_scale(own, sq_norms)
+    affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
+    np.fill_diagonal(affinity, 1.0)
+    return affinity
+
+
+def _inlier_scale(own, sq_norms):
+    """Median squared residual of the rows to their own neighbourhoods' models."""
     # Noise-free data leave rounding errors as residuals; measured against
     # those, every genuine fit would look like an outlier.
     rounding = _ROUNDING_RESIDUAL**2 * float(np.mean(sq_norms))
@@ -80,24 +194,56 @@ def residual_affinity(X, image_distances, n_neighbors, dim, scale):
             "Every trajectory is zero in every frame: there is no motion to "
             "segment. Check that X holds image coordinates."
         )
-    affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
-    np.fill_diagonal(affinity, 1.0)
-    return affinity
+    return sigma2
 
 
-def outlier_scores(X, image_distances, n_neighbors, dim):
+def candidate_residuals(X, order, n_neighbors, dim, outside):
+    """The sparse path's residuals: each row against its candidates only.
+
+    ``order[:, 1:]`` are each row's candidates (its nearest trajectories in
+    the image, :func:`image_neighbours`). Returns ``r2[i, c] =
+    r_ij**2 + r_ji**2`` for ``j = order[i, c + 1]``, both directions of
+    :func:`residual_affinity`'s residuals, and its ``sigma**2``.
+    ``X`` are principal coordinates, ``outside`` each row's squared norm
+    beyond them (:func:`principal_coordinates`), added to its residuals.
+    ``O(n * n_candidates * dim * n_features)`` time, no ``n x n`` array.
+    """
+    n_samples, n_features = X.shape
+    candidates = order[:, 1:]
+    bases = neighbourhood_bases(X, order[:, : n_neighbors + 1], dim)
+    sq_norms = np.einsum("ij,ij->i", X, X)
+    forward = np.empty(candidates.shape)
+    backward = np.empty(candidates.shape)
+    for rows in blocks(n_samples, candidates.shape[1] * n_features):
+        # Candidate j in the model of row i.
+        coords = X[candidates[rows]] @ np.swapaxes(bases[rows], 1, 2)  # (b, C, dim)
+        forward[rows] = sq_norms[candidates[rows]] - np.einsum("bcd,bcd->bc", coords, coords)
+    for rows in blocks(n_samples, candidates.shape[1] * dim * n_features):
+        # Row i in the model of candidate j.
+        coords = bases[candidates[rows]] @ X[rows, None, :, None]  # (b, C, dim, 1)
+        backward[rows] = sq_norms[rows, None] - np.einsum("bcdk,bcdk->bc", coords, coords)
+    np.maximum(forward, 0.0, out=forward)
+    np.maximum(backward, 0.0, out=backward)
+    forward += outside[candidates]
+    backward += outside[:, None]
+    sigma2 = _inlier_scale(forward[:, :n_neighbors], sq_norms + outside)
+    return forward + backward, sigma2
+
+
+def outlier_scores(X, order, n_neighbors, dim):
     """How badly each trajectory fits the motion of its image neighbours.
 
     The residual of a trajectory to the subspace fitted to its
     ``n_neighbors`` nearest trajectories in the image, *without* itself,
     divided by the median of these residuals. A tracked point of a rigid
     part moves like its neighbours (about 1); a track that drifts or jumps
-    between surfaces does not.
+    between surfaces does not. ``order`` lists each row's trajectories by
+    image distance, itself first (:func:`image_order`,
+    :func:`image_neighbours`).
     """
-    order = np.argsort(image_distances, axis=1, kind="stable")
     # Column 0 is the trajectory itself (distance 0), left out of its model.
-    _, _, vt = np.linalg.svd(X[order[:, 1 : n_neighbors + 1]], full_matrices=False)
-    coef = np.einsum("idf,if->id", vt[:, :dim], X)
+    bases = neighbourhood_bases(X, order[:, 1 : n_neighbors + 1], dim)
+    coef = np.einsum("idf,if->id", bases, X)
     residuals = np.sqrt(np.maximum(np.einsum("ij,ij->i", X, X) - np.einsum("ij,ij->i", coef, coef), 0.0))
     median = np.median(residuals)
     return residuals / median if median > 0 else np.zeros_like(residuals)
@@ -177,7 +323,7 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
                 continue
             basis = subspace_basis(X[members], dim)
             distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
-            if leave_one_out:
+            if leave_one_out and members.size <= _LOO_MAX_ROWS:
                 distances[members, k] = _leave_one_out_residuals(X[members], dim)
         new = distances.argmin(axis=1)
         new = _reseed_starved(X, new, distances, n_clusters, dim)
@@ -283,6 +429,19 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         rigid part under an affine camera.
     affinity_neighbors : int or None, default=25
         Affinities kept per row (symmetrised); None keeps all.
+    affinity_graph : {"auto", "dense", "sparse"}, default="auto"
+        ``"dense"`` compares every pair of trajectories (image distances
+        and residuals, ``n_samples**2`` numbers each); ``"sparse"`` only
+        each trajectory with its ``n_candidates`` nearest in the image
+        (root-mean-square distance over frames, found by a tree search),
+        and keeps the strongest affinities in a sparse matrix whose
+        spectral embedding is solved by Lanczos iteration: linear time and
+        memory. ``"auto"`` is sparse above 5,000 trajectories (when
+        ``affinity_neighbors`` is set).
+    n_candidates : int or None, default=None
+        Trajectories each one is compared with on the sparse path (at
+        least the largest neighbourhood and ``outlier_neighbors``); None
+        means ``max(2 * affinity_neighbors, 50)``.
     outlier_threshold : float or None, default=12.0
         A trajectory is an outlier when its outlier score (its residual to
         the subspace of its ``outlier_neighbors`` image neighbours, without
@@ -297,6 +456,8 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         Rounds of each k-subspaces stage.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means.
+    n_jobs : int, default=None
+        Parallel jobs for the sparse path's neighbour search.
 
     Attributes
     ----------
@@ -306,8 +467,9 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         Number of parts found (``n_clusters`` unless it is ``"auto"``).
     outlier_scores_ : ndarray of shape (n_samples,)
         The outlier score of each trajectory (about 1 for inliers).
-    affinity_matrix_ : ndarray of shape (n_inliers, n_inliers)
-        The affinity of the winning ensemble member, between inliers.
+    affinity_matrix_ : ndarray or scipy.sparse.csr_matrix of shape (n_inliers, n_inliers)
+        The affinity of the winning ensemble member, between inliers
+        (sparse on the sparse path).
     neighborhood_ : tuple
         The winning (neighbours, scale) pair.
     residual_ : float
@@ -335,11 +497,14 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         "neighborhoods": ["array-like"],
         "subspace_dim": [Interval(Integral, 1, None, closed="left")],
         "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
+        "affinity_graph": [StrOptions(set(AFFINITY_GRAPHS))],
+        "n_candidates": [Interval(Integral, 1, None, closed="left"), None],
         "outlier_threshold": [Interval(Real, 0, None, closed="neither"), None],
         "outlier_neighbors": [Interval(Integral, 1, None, closed="left")],
         "n_init": [Interval(Integral, 1, None, closed="left")],
         "max_iter": [Interval(Integral, 1, None, closed="left")],
         "random_state": ["random_state"],
+        "n_jobs": [Integral, None],
     }
 
     def __init__(
@@ -350,22 +515,28 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         neighborhoods=DEFAULT_NEIGHBORHOODS,
         subspace_dim=4,
         affinity_neighbors=25,
+        affinity_graph="auto",
+        n_candidates=None,
         outlier_threshold=12.0,
         outlier_neighbors=20,
         n_init=10,
         max_iter=30,
         random_state=None,
+        n_jobs=None,
     ):
         self.n_clusters = n_clusters
         self.max_clusters = max_clusters
         self.neighborhoods = neighborhoods
         self.subspace_dim = subspace_dim
         self.affinity_neighbors = affinity_neighbors
+        self.affinity_graph = affinity_graph
+        self.n_candidates = n_candidates
         self.outlier_threshold = outlier_threshold
         self.outlier_neighbors = outlier_neighbors
         self.n_init = n_init
         self.max_iter = max_iter
         self.random_state = random_state
+        self.n_jobs = n_jobs
 
     @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y=None):
@@ -389,22 +560,55 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
             check_n_clusters(self.n_clusters, n_samples)
         neighborhoods = _check_neighborhoods(self.neighborhoods)
         dim = min(self.subspace_dim, X.shape[1])
+        sparse_graph = use_sparse(self.affinity_graph, n_samples, self.affinity_neighbors)
+        # Candidates of the sparse path: enough for every local model and
+        # the outlier test, and some to choose the strongest affinities from.
+        width = max(self._n_candidates(), self.outlier_neighbors, *(k for k, _ in neighborhoods))
         with serial_if_small(n_samples):
-            all_distances = mean_image_distances(X)
+            if sparse_graph:
+                order = image_neighbours(X, width, n_jobs=self.n_jobs)
+                # Every part's subspace lies in the span of the data's
+                # leading dim * n_parts directions; a margin keeps weak ones.
+                n_parts = self.max_clusters if auto else self.n_clusters
+                coords, outside = principal_coordinates(X, dim * n_parts + _RANK_MARGIN)
+            else:
+                all_distances = mean_image_distances(X)
+                order = image_order(all_distances)
+                coords, outside = X, None
+            # The outlier test on the full rows: its threshold is in robust
+            # deviations of the scores, whose spread depends on how many noise
+            # dimensions they sum (on principal coordinates it flagged up to
+            # twice as many inliers).
             self.outlier_scores_ = outlier_scores(
-                X, all_distances, min(self.outlier_neighbors, n_samples - 1), dim
+                X, order, min(self.outlier_neighbors, n_samples - 1), dim
             )
             inliers = self._inliers(self.outlier_scores_)
             n_inliers = int(np.count_nonzero(inliers))
-            X_in = X[inliers]
-            image_distances = all_distances[np.ix_(inliers, inliers)]
+            X_in = coords[inliers]
+            if inliers.all():
+                order_in = order
+            elif sparse_graph:
+                order_in = _inlier_neighbours(order, inliers, width)
+                if order_in is None:  # outliers crowd some list: search again
+                    order_in = image_neighbours(X[inliers], width, n_jobs=self.n_jobs)
+            else:
+                order_in = image_order(all_distances[np.ix_(inliers, inliers)])
+            residuals = {}  # the sparse path's, by number of neighbours
 
             def member_affinity(n_neighbors, scale):
                 n_neighbors = min(n_neighbors, n_inliers - 1)
-                return keep_strongest(
-                    residual_affinity(X_in, image_distances, n_neighbors, dim, scale),
-                    self.affinity_neighbors,
-                )
+                if not sparse_graph:
+                    return keep_strongest(
+                        residual_affinity(X_in, order_in, n_neighbors, dim, scale),
+                        self.affinity_neighbors,
+                    )
+                if n_neighbors not in residuals:
+                    residuals[n_neighbors] = candidate_residuals(
+                        X_in, order_in, n_neighbors, dim, outside[inliers]
+                    )
+                r2, sigma2 = residuals[n_neighbors]
+                values = np.exp(-r2 / (2.0 * scale**2 * sigma2))
+                return strongest_graph(order_in[:, 1:], values, self.affinity_neighbors)
 
             first = None
             if auto:
@@ -415,8 +619,9 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
                         f"(two parts of {dim + 2}). Track more points."
                     )
                 first = member_affinity(*neighborhoods[0])
+                # The criterion counts residuals in all n_features: full rows.
                 self.n_clusters_ = residual_n_clusters(
-                    X_in, first, self.max_clusters, dim,
+                    X[inliers], first, self.max_clusters, dim,
                     fit_segments=lambda rows, labels, k: _refit_segments(rows, labels, k, dim),
                     random_state=self.random_state,
                 )
@@ -445,6 +650,8 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
                     neighborhood = (min(n_neighbors, n_inliers - 1), scale)
                     best = (cost, labels, affinity, neighborhood, plain_iter + loo_iter)
         self.residual_, labels, self.affinity_matrix_, self.neighborhood_, self.n_iter_ = best
+        if outside is not None:  # what the principal coordinates left out
+            self.residual_ += float(outside[inliers].sum())
         self.labels_ = np.full(n_samples, -1)
         self.labels_[inliers] = labels
         self.subspaces_ = [
@@ -453,6 +660,11 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
             for k in range(self.n_clusters_)
         ]
         return self
+
+    def _n_candidates(self):
+        if self.n_candidates is not None:
+            return self.n_candidates
+        return max(2 * (self.affinity_neighbors or 0), 50)
 
     def _check_enough_inliers(self, n_inliers, dim):
         if n_inliers < self.n_clusters_:

@@ -4,11 +4,11 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin, TransformerMixin, _fit_context
-from sklearn.neighbors import NearestNeighbors
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..subspace import subspace_affinity
+from ..subspace._affinity import candidate_affinity
 from ..subspace._rank import rank_from_singular_values
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import feature_names_with_segment, with_segment_column
@@ -16,6 +16,7 @@ from ..utils._threads import serial_if_small
 from ..utils._validation import check_n_clusters
 from ._n_clusters import eigengap_n_clusters
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
+from ._sparse_graph import AFFINITY_GRAPHS, nearest_rows, self_first, strongest_graph, use_sparse
 from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
 
@@ -80,6 +81,19 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         Affinities kept per row (the strongest, symmetrised); ``None`` keeps
         the dense affinity of the published method. Many weak affinities
         between segments add up and blur the spectral embedding.
+    affinity_graph : {"auto", "dense", "sparse"}, default="auto"
+        ``"dense"`` computes the affinity of all pairs (``n_samples**2``
+        numbers); ``"sparse"`` only each row's affinities to its
+        ``n_candidates`` nearest rows on the sphere, keeps the
+        ``affinity_neighbors`` strongest in a sparse matrix and solves the
+        spectral embedding by Lanczos iteration: linear time and memory,
+        for tens of thousands of trajectories. ``"auto"`` is sparse above
+        5,000 rows (when ``affinity_neighbors`` is set). On a 10-motion scene
+        of 10,000 trajectories both misclassify alike
+        (``benchmarks/scaling.py`` prints the comparison).
+    n_candidates : int or None, default=None
+        Rows each row is compared with on the sparse path; None means
+        ``max(2 * affinity_neighbors, 50)``.
     assign_labels : {"kmeans", "cluster_qr"}, default="kmeans"
         How labels are read from the spectral embedding: k-means with
         ``n_init`` restarts, or the deterministic column-pivoted QR.
@@ -117,8 +131,9 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         Segment of each training row.
     n_clusters_ : int
         Number of segments (``n_clusters`` unless it is ``"auto"``).
-    affinity_matrix_ : ndarray of shape (n_samples, n_samples)
-        The Local Subspace Affinity between training rows.
+    affinity_matrix_ : ndarray or scipy.sparse.csr_matrix of shape (n_samples, n_samples)
+        The Local Subspace Affinity between training rows (sparse on the
+        sparse path).
     rank_ : int
         Dimension of the projection actually used.
     local_dim_ : int
@@ -154,7 +169,10 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
     the sum of squared cosines of the principal angles is
     ``||Qi.T @ Qj||_F**2``, the Frobenius inner product of the two
     projectors (see :func:`skchain.subspace.subspace_affinity`). Its cost is
-    ``O(n_samples**2 * rank**2)`` time and ``O(n_samples**2)`` memory.
+    ``O(n_samples**2 * rank**2)`` time and ``O(n_samples**2)`` memory; the
+    sparse path's is ``O(n_samples * n_candidates * rank * local_dim**2)``
+    time and ``O(n_samples * n_candidates)`` memory, plus the neighbour
+    search.
 
     References
     ----------
@@ -191,6 +209,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         "assign_labels": [StrOptions(set(ASSIGN_LABELS))],
         "n_init": [Interval(Integral, 1, None, closed="left")],
         "affinity_neighbors": [Interval(Integral, 1, None, closed="left"), None],
+        "affinity_graph": [StrOptions(set(AFFINITY_GRAPHS))],
+        "n_candidates": [Interval(Integral, 1, None, closed="left"), None],
         "refine": [StrOptions(set(REFINE_MODES)), None],
         "segment_dim": [Interval(Integral, 1, None, closed="left")],
         "refine_ratio": [Interval(Real, 1, None, closed="left")],
@@ -209,6 +229,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         rank_kappa=1e-6,
         gamma=4.0,
         affinity_neighbors=25,
+        affinity_graph="auto",
+        n_candidates=None,
         assign_labels="kmeans",
         n_init=10,
         refine="ratio",
@@ -225,6 +247,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         self.rank_kappa = rank_kappa
         self.gamma = gamma
         self.affinity_neighbors = affinity_neighbors
+        self.affinity_graph = affinity_graph
+        self.n_candidates = n_candidates
         self.assign_labels = assign_labels
         self.n_init = n_init
         self.refine = refine
@@ -255,19 +279,22 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         auto = self.n_clusters == "auto"
         if not auto:
             check_n_clusters(self.n_clusters, n_samples)
+        sparse_graph = use_sparse(self.affinity_graph, n_samples, self.affinity_neighbors)
         with serial_if_small(n_samples):
             U, singular_values, _ = np.linalg.svd(X, full_matrices=False)
             if auto:
                 # The number of motions from an affinity that does not need
                 # it: "sum" (4 per motion) becomes the noise-based rank.
                 rank = "noise" if self.rank == "sum" else self.rank
-                self.affinity_matrix_ = self._affinity(U, singular_values, X.shape, rank, None)
+                self.affinity_matrix_ = self._affinity(
+                    U, singular_values, X.shape, rank, None, sparse_graph
+                )
                 self.n_clusters_ = eigengap_n_clusters(self.affinity_matrix_, self.max_clusters)
             else:
                 self.n_clusters_ = self.n_clusters
             if not auto or self.rank == "sum":
                 self.affinity_matrix_ = self._affinity(
-                    U, singular_values, X.shape, self.rank, self.n_clusters_
+                    U, singular_values, X.shape, self.rank, self.n_clusters_, sparse_graph
                 )
             embedding = spectral_embedding(self.affinity_matrix_, self.n_clusters_)
             labels = assign_labels(
@@ -292,12 +319,27 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
             )
         return self
 
-    def _affinity(self, U, singular_values, shape, rank, n_clusters):
-        """Local Subspace Affinity of the rows, projected to ``rank`` dimensions."""
+    def _affinity(self, U, singular_values, shape, rank, n_clusters, sparse_graph):
+        """Local Subspace Affinity of the rows, projected to ``rank`` dimensions.
+
+        Dense, or with ``sparse_graph`` a CSR graph of each row's strongest
+        affinities to its ``n_candidates`` nearest rows on the sphere.
+        """
         sphere = self._sphere_embedding(U, singular_values, shape, rank, n_clusters)
-        local_bases = self._local_subspaces(sphere)
-        affinity = subspace_affinity(local_bases) ** self.gamma
-        return keep_strongest(affinity, self.affinity_neighbors)
+        n_samples = sphere.shape[0]
+        n_neighbors = min(self.n_neighbors, n_samples - 1)
+        if not sparse_graph:
+            neighbours = self._sphere_neighbours(sphere, n_neighbors + 1)
+            local_bases = self._local_subspaces(sphere, neighbours)
+            affinity = subspace_affinity(local_bases) ** self.gamma
+            return keep_strongest(affinity, self.affinity_neighbors)
+        n_candidates = min(self._n_candidates(), n_samples - 1)
+        neighbours = self._sphere_neighbours(sphere, max(n_neighbors, n_candidates) + 1)
+        local_bases = self._local_subspaces(sphere, neighbours[:, : n_neighbors + 1])
+        # Candidates are rows, whichever sign the search met them with.
+        candidates = neighbours[:, 1 : n_candidates + 1] % n_samples
+        values = candidate_affinity(local_bases, candidates, self.local_dim_) ** self.gamma
+        return strongest_graph(candidates, values, self.affinity_neighbors)
 
     def _sphere_embedding(self, U, s, shape, rank, n_clusters):
         """Rows of the rank-K left singular vectors, on the unit sphere."""
@@ -312,20 +354,27 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         norms = np.linalg.norm(coords, axis=1, keepdims=True)
         return np.divide(coords, norms, out=np.zeros_like(coords), where=norms > 0)
 
-    def _local_subspaces(self, sphere):
-        """Orthonormal basis of each row's local subspace, (n, rank, d)."""
-        n_samples, rank = sphere.shape
-        n_neighbors = min(self.n_neighbors, n_samples - 1)
-        # Local subspaces as large as the whole space would all coincide.
-        self.local_dim_ = int(min(self.local_dim, max(rank - 1, 1), n_neighbors + 1))
-        # A trajectory and its negative lie in the same subspace, so
-        # neighbours are found among the rows and their antipodes; on the
-        # unit sphere the chord length orders neighbours as the angle does.
+    def _n_candidates(self):
+        if self.n_candidates is not None:
+            return self.n_candidates
+        return max(2 * self.affinity_neighbors, 50)
+
+    def _sphere_neighbours(self, sphere, n_neighbors):
+        """Each row's nearest rows on the sphere, sign-blind, as indices into ``[sphere; -sphere]``.
+
+        A trajectory and its negative lie in the same subspace, so
+        neighbours are found among the rows and their antipodes; on the
+        unit sphere the chord length orders neighbours as the angle does.
+        """
         signed = np.vstack([sphere, -sphere])
-        search = NearestNeighbors(
-            n_neighbors=n_neighbors + 1, n_jobs=self.n_jobs
-        ).fit(signed)
-        _, neighbours = search.kneighbors(sphere)
+        return self_first(nearest_rows(signed, n_neighbors, queries=sphere, n_jobs=self.n_jobs))
+
+    def _local_subspaces(self, sphere, neighbours):
+        """Orthonormal basis of each row's local subspace, (n, rank, d)."""
+        rank = sphere.shape[1]
+        # Local subspaces as large as the whole space would all coincide.
+        self.local_dim_ = int(min(self.local_dim, max(rank - 1, 1), neighbours.shape[1]))
+        signed = np.vstack([sphere, -sphere])
         neighbourhoods = signed[neighbours]  # (n, n_neighbors + 1, rank)
         _, _, vt = np.linalg.svd(neighbourhoods, full_matrices=False)
         return np.swapaxes(vt[:, : self.local_dim_], 1, 2)

@@ -1,7 +1,10 @@
 """Spectral embedding of an affinity matrix and labels from the embedding."""
 
 import numpy as np
+from scipy import sparse
 from scipy.linalg import eigh, qr, svd
+from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import eigsh
 from sklearn.cluster import KMeans
 
 ASSIGN_LABELS = ("kmeans", "cluster_qr")
@@ -17,7 +20,7 @@ def spectral_embedding(affinity, n_components):
 
     Parameters
     ----------
-    affinity : ndarray of shape (n_samples, n_samples)
+    affinity : ndarray or sparse matrix of shape (n_samples, n_samples)
         Symmetric, non-negative, with a positive degree for every row.
     n_components : int
         Number of eigenvectors kept, usually the number of clusters.
@@ -33,11 +36,12 @@ def spectral_embedding(affinity, n_components):
 def leading_eigenvectors(affinity, n_components):
     """Largest eigenvalues of ``D^-1/2 A D^-1/2`` and their eigenvectors, descending.
 
-    A row of zero degree (no affinity to anything) gets a zero row.
+    A row of zero degree (no affinity to anything) gets a zero row. A
+    sparse affinity is solved by Lanczos iteration (ARPACK), never densified.
 
     Parameters
     ----------
-    affinity : ndarray of shape (n_samples, n_samples)
+    affinity : ndarray or sparse matrix of shape (n_samples, n_samples)
     n_components : int
 
     Returns
@@ -45,13 +49,69 @@ def leading_eigenvectors(affinity, n_components):
     values : ndarray of shape (n_components,)
     vectors : ndarray of shape (n_samples, n_components)
     """
-    degree = affinity.sum(axis=1)
+    degree = np.asarray(affinity.sum(axis=1), dtype=float).ravel()
     inv_sqrt = np.divide(1.0, np.sqrt(degree), out=np.zeros_like(degree), where=degree > 0)
-    normalized = affinity * inv_sqrt[:, None] * inv_sqrt[None, :]
-    n = normalized.shape[0]
+    n = affinity.shape[0]
     n_components = min(n_components, n)
-    values, vectors = eigh(normalized, subset_by_index=[n - n_components, n - 1])
+    if sparse.issparse(affinity):
+        scaling = sparse.diags(inv_sqrt)
+        normalized = (scaling @ sparse.csr_matrix(affinity, dtype=float) @ scaling).tocsr()
+        values, vectors = _sparse_leading(normalized, n_components)
+    else:
+        normalized = affinity * inv_sqrt[:, None] * inv_sqrt[None, :]
+        values, vectors = eigh(normalized, subset_by_index=[n - n_components, n - 1])
     return values[::-1], vectors[:, ::-1]
+
+
+# Lanczos tolerance on the eigenvalues of the normalised affinity (which lie
+# in [-1, 1]); the embedding only feeds k-means, so 1e-6 is ample.
+_LANCZOS_TOL = 1e-6
+
+
+def _sparse_leading(normalized, n_components):
+    """Ascending leading eigenpairs of a sparse symmetric matrix, as eigh returns them.
+
+    Solved one connected component at a time: a graph of ``c`` components
+    has the eigenvalue 1 ``c`` times, and a Krylov method grown from one
+    start vector finds a repeated eigenvalue only once (measured: 4 of 10
+    on ten disconnected motions). Within a component the leading eigenvalue
+    is simple, and the component's eigenvectors are those of the whole
+    matrix, zero elsewhere.
+    """
+    n = normalized.shape[0]
+    n_parts, part_of = connected_components(normalized, directed=False)
+    order = np.argsort(part_of, kind="stable")
+    bounds = np.flatnonzero(np.diff(part_of[order])) + 1
+    values, columns = [], []
+    for rows in np.split(order, bounds) if n_parts > 1 else [np.arange(n)]:
+        block = normalized[rows][:, rows] if n_parts > 1 else normalized
+        part_values, part_vectors = _component_leading(block, min(n_components, rows.size))
+        for value, vector in zip(part_values, part_vectors.T):
+            values.append(value)
+            columns.append((rows, vector))
+    # The n_components largest over all components, ascending as eigh gives.
+    chosen = np.argsort(-np.asarray(values), kind="stable")[:n_components][::-1]
+    vectors = np.zeros((n, chosen.size))
+    for column, index in enumerate(chosen):
+        rows, vector = columns[index]
+        vectors[rows, column] = vector
+    return np.asarray(values)[chosen], vectors
+
+
+# Components up to this size are solved densely: ARPACK's set-up costs more.
+_DENSE_COMPONENT = 500
+
+
+def _component_leading(block, n_components):
+    size = block.shape[0]
+    if size <= max(_DENSE_COMPONENT, n_components + 1):
+        return eigh(block.toarray(), subset_by_index=[size - n_components, size - 1])
+    # A fixed start vector: ARPACK's default is random, and the result must
+    # not depend on the global random state.
+    start = np.random.default_rng(0).uniform(-1.0, 1.0, size)
+    values, vectors = eigsh(block, k=n_components, which="LA", v0=start, tol=_LANCZOS_TOL)
+    order = np.argsort(values)
+    return values[order], vectors[:, order]
 
 
 def normalize_rows(vectors):

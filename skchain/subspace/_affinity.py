@@ -85,3 +85,51 @@ def subspace_affinity(bases, dims=None, *, other=None, other_dims=None):
     # Rounding can push identical subspaces a hair below zero.
     np.maximum(sum_sin2, 0.0, out=sum_sin2)
     return np.exp(-sum_sin2)
+
+
+# Pairs processed at once by candidate_affinity: bounds its gathered bases.
+_PAIR_BLOCK = 2**15
+
+
+def candidate_affinity(bases, candidates, dim):
+    """Local Subspace Affinity of each subspace to its candidates only.
+
+    The sparse counterpart of :func:`subspace_affinity`: ``n * C`` pairs
+    instead of ``n**2``, each ``sum(sin(theta)**2) = dim - ||Qi.T @ Qj||_F**2``
+    from one small product.
+
+    Parameters
+    ----------
+    bases : ndarray of shape (n_subspaces, K, dim)
+        Orthonormal bases of one dimension.
+    candidates : ndarray of shape (n_subspaces, C)
+        Indices of the subspaces each one is compared with.
+    dim : int
+        Their dimension.
+
+    Returns
+    -------
+    affinity : ndarray of shape (n_subspaces, C)
+        ``exp(-sum(sin(theta)**2))`` of subspace ``i`` and ``candidates[i, c]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.subspace._affinity import candidate_affinity
+    >>> e = np.eye(3)
+    >>> bases = np.stack([e[:, :2], e[:, 1:], e[:, :2]])
+    >>> np.round(candidate_affinity(bases, np.array([[1, 2], [0, 2], [0, 1]]), 2), 4)
+    array([[0.3679, 1.    ],
+           [0.3679, 0.3679],
+           [1.    , 0.3679]])
+    """
+    n, n_candidates = candidates.shape
+    transposed = np.swapaxes(bases, 1, 2)  # (n, dim, K)
+    sum_cos2 = np.empty((n, n_candidates))
+    step = max(1, _PAIR_BLOCK // max(n_candidates, 1))
+    for start in range(0, n, step):
+        block = slice(start, start + step)
+        # (b, 1, dim, K) @ (b, C, K, dim): every pair's Qi.T @ Qj.
+        products = transposed[block, None] @ bases[candidates[block]]
+        sum_cos2[block] = np.einsum("bcij,bcij->bc", products, products)
+    return np.exp(-np.maximum(dim - sum_cos2, 0.0))

@@ -1,0 +1,135 @@
+"""Affinity graphs that compare each row with its nearest candidates only.
+
+A dense ``n x n`` affinity costs ``8 n**2`` bytes: 80 GB at 100,000
+trajectories. Both segmenters keep only each row's strongest affinities
+anyway, and those are between rows that are near each other (on the sphere
+for Local Subspace Affinity, in the image for the articulated segmenter).
+So the sparse path computes affinities only between each row and its
+``n_candidates`` nearest rows, keeps the strongest, and stores the graph as a
+symmetric CSR matrix: ``O(n * n_candidates)`` time and memory.
+"""
+
+import numpy as np
+from scipy import sparse
+from sklearn.neighbors import NearestNeighbors
+
+AFFINITY_GRAPHS = ("auto", "dense", "sparse")
+
+# affinity_graph="auto" goes sparse above this many rows: a dense affinity
+# of 5,000 rows is 200 MB, and its eigendecomposition takes seconds.
+SPARSE_ABOVE = 5_000
+
+# Above this many rows, nearest neighbours are found with a ball tree
+# instead of by brute force (whose cost is quadratic): trajectories of a
+# rigid part lie on a low-dimensional manifold (a surface patch moving
+# rigidly), where trees prune well (measured at 10,000 trajectories of the
+# person: 0.50 s against 1.02 s for 100 neighbours).
+_TREE_ABOVE = 5_000
+
+# Rows of candidates processed at once: bounds the gathered temporaries.
+_BLOCK_ENTRIES = 2**23
+
+
+def use_sparse(option, n_samples, affinity_neighbors):
+    """Whether ``affinity_graph=option`` means the sparse path for this input.
+
+    Raises
+    ------
+    ValueError
+        For ``"sparse"`` with ``affinity_neighbors=None`` (a dense affinity
+        by definition).
+    """
+    if option == "sparse" and affinity_neighbors is None:
+        raise ValueError(
+            "affinity_graph='sparse' keeps each row's affinity_neighbors strongest "
+            "affinities, but affinity_neighbors=None asks for the dense affinity. "
+            "Set affinity_neighbors (for instance 25) or affinity_graph='dense'."
+        )
+    if option == "auto":
+        return affinity_neighbors is not None and n_samples > SPARSE_ABOVE
+    return option == "sparse"
+
+
+def nearest_rows(points, n_neighbors, *, queries=None, n_jobs=None):
+    """Indices of each query's ``n_neighbors`` nearest rows of ``points``, nearest first.
+
+    Euclidean distance. Exact for small inputs; above ``_TREE_ABOVE`` rows
+    a ball tree on ``points`` itself (exact as well, faster when the rows
+    lie near a low-dimensional manifold).
+
+    Parameters
+    ----------
+    points : ndarray of shape (n_points, n_dims)
+    n_neighbors : int
+    queries : ndarray of shape (n_queries, n_dims), default=None
+        Defaults to ``points`` (each row then comes first among its own
+        neighbours, unless an exact duplicate precedes it).
+    n_jobs : int, default=None
+
+    Returns
+    -------
+    indices : ndarray of shape (n_queries, n_neighbors)
+    """
+    algorithm = "ball_tree" if points.shape[0] > _TREE_ABOVE else "brute"
+    search = NearestNeighbors(n_neighbors=n_neighbors, algorithm=algorithm, n_jobs=n_jobs)
+    search.fit(points)
+    _, indices = search.kneighbors(points if queries is None else queries)
+    return indices
+
+
+def self_first(indices):
+    """Neighbour lists with each row's own index moved to column 0.
+
+    A duplicate of a row is as near as the row itself, so the search may
+    list it first; the local models count the row itself first.
+    """
+    rows = np.arange(indices.shape[0])
+    position = np.argmax(indices == rows[:, None], axis=1)
+    found = indices[rows, position] == rows
+    fixed = indices.copy()
+    # Rows found elsewhere swap with column 0; rows not found at all (more
+    # duplicates than neighbours) replace column 0.
+    fixed[rows, position] = np.where(found, indices[:, 0], indices[rows, position])
+    fixed[:, 0] = rows
+    return fixed
+
+
+def strongest_graph(candidates, values, n_keep):
+    """Symmetric sparse graph of each row's ``n_keep`` strongest candidate affinities.
+
+    An edge is kept if either end keeps it (as
+    :func:`~skchain.cluster._spectral.keep_strongest` does on a dense
+    affinity); ``values`` must be symmetric where both directions were
+    computed. The diagonal is 1.
+
+    Parameters
+    ----------
+    candidates : ndarray of shape (n_samples, n_candidates)
+        Column indices, without the row itself.
+    values : ndarray of shape (n_samples, n_candidates)
+        Affinity of each row to each of its candidates.
+    n_keep : int
+
+    Returns
+    -------
+    graph : scipy.sparse.csr_matrix of shape (n_samples, n_samples)
+    """
+    n_samples = candidates.shape[0]
+    n_keep = min(n_keep, candidates.shape[1])
+    strongest = np.argpartition(-values, n_keep - 1, axis=1)[:, :n_keep]
+    rows = np.repeat(np.arange(n_samples), n_keep)
+    cols = np.take_along_axis(candidates, strongest, axis=1).ravel()
+    kept = np.take_along_axis(values, strongest, axis=1).ravel()
+    graph = sparse.coo_matrix((kept, (rows, cols)), shape=(n_samples, n_samples)).tocsr()
+    # Duplicate (row, col) entries cannot occur within a row; the maximum
+    # with the transpose keeps an edge either end kept, at its one value.
+    graph = graph.maximum(graph.T)
+    graph.setdiag(1.0)
+    graph.eliminate_zeros()
+    return graph.tocsr()
+
+
+def blocks(n_rows, row_entries):
+    """Slices of rows such that each block gathers at most ``_BLOCK_ENTRIES`` numbers."""
+    step = max(1, _BLOCK_ENTRIES // max(int(row_entries), 1))
+    return [slice(start, min(start + step, n_rows)) for start in range(0, n_rows, step)]
