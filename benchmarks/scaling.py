@@ -1,25 +1,46 @@
-"""How the whole chain estimator's cost grows with the number of trajectories.
+"""How the cost grows with the number of trajectories, and against a naive baseline.
 
-Scenes from ``make_articulated`` (10 parts, 100 frames, 1 px of noise) with
-P trajectories; for each P, prints the wall time of
-``KinematicChainEstimator(10).fit`` and of its stages (segmentation, outlier
-rejection, chain), the peak memory the fit added (tracemalloc), the
-misclassification and whether the chain is exactly right.
+Four parts, each printed as a table (every figure measured here):
 
-    python benchmarks/scaling.py --sizes 1000 2000 4000
+1. ``--sizes``: ``KinematicChainEstimator(10).fit`` on the synthetic person
+   (10 parts, 100 frames, 1 px of noise) with P trajectories: wall time,
+   peak memory the fit allocated (tracemalloc), misclassification, whether
+   the chain is exactly right, and each stage's share (segmentation,
+   outlier rejection, chain) timed on its own with the same inputs. A
+   log-log fit gives the growth exponents; ``--plot`` draws them.
+2. ``--compare-dense P``: segmentation with ``affinity_graph="dense"``
+   against ``"sparse"`` at P trajectories, for both segmenters
+   (``ArticulatedMotionClustering`` on the person,
+   ``LocalSubspaceClustering`` on 10 independent rigid motions): error,
+   time and peak memory of each.
+3. ``--baseline P``: Local Subspace Affinity computed the straightforward
+   way (a double loop over pairs with ``scipy.linalg.subspace_angles``)
+   inside an otherwise identical ``LocalSubspaceClustering`` fit: the
+   speed-up of the affinity and of the whole fit, and whether the labels
+   are the same.
+4. ``--matmul P``: the dense affinity's matrix product against the
+   machine's measured matrix-multiply throughput.
+
+    python benchmarks/scaling.py --sizes 1000 10000 100000 --plot scaling.png
+    python benchmarks/scaling.py --sizes --compare-dense 10000 --baseline 1000 --matmul 10000
 """
 
 import argparse
 import time
 import tracemalloc
 import warnings
+from unittest import mock
 
 import numpy as np
+from scipy.linalg import subspace_angles
 
-from skchain import KinematicChainEstimator, SubspaceRANSAC
+from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
 from skchain.cluster import ArticulatedMotionClustering
-from skchain.datasets import make_articulated
+from skchain.cluster import _local_subspace
+from skchain.datasets import make_articulated, make_rigid_motions
 from skchain.metrics import chain_scores, segmentation_error
+from skchain.subspace import subspace_affinity
+from skchain.subspace._affinity import projector_features
 from skchain.utils._testing import GivenLabels
 
 
@@ -29,33 +50,174 @@ def timed(function):
     return result, time.perf_counter() - start
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 2000, 4000])
-    args = parser.parse_args()
-    warnings.simplefilter("ignore", UserWarning)
-    print(f"{'P':>7} {'fit (s)':>8} {'segment':>8} {'reject':>7} {'chain':>6} {'peak MB':>8} {'error':>7} exact")
-    rows = []
-    for size in args.sizes:
-        scene = make_articulated("human", n_points=size // 10, n_frames=100, noise=1.0, random_state=0)
-        tracemalloc.start()
-        model, total = timed(lambda: KinematicChainEstimator(10, random_state=0).fit(scene.X))
+def traced(function):
+    """(result, seconds, peak MB allocated while it ran)."""
+    tracemalloc.start()
+    try:
+        result, seconds = timed(function)
         peak = tracemalloc.get_traced_memory()[1] / 2**20
+    finally:
         tracemalloc.stop()
+    return result, seconds, peak
+
+
+def person(size, seed=0):
+    return make_articulated("human", n_points=size // 10, n_frames=100, noise=1.0, random_state=seed)
+
+
+def growth(sizes):
+    print("KinematicChainEstimator(10).fit on the person (10 parts, 100 frames, 1 px)")
+    print(f"{'P':>7} {'fit (s)':>8} {'peak MB':>8} {'error':>7} {'exact':>5}   "
+          f"{'segment':>8} {'reject':>7} {'chain':>6}  (share of the stages' time)")
+    rows = []
+    for size in sizes:
+        scene = person(size)
+        model, total, peak = traced(lambda: KinematicChainEstimator(10, random_state=0).fit(scene.X))
         # The stages on their own, with the same inputs the fit gave them.
         segmenter, segment = timed(lambda: ArticulatedMotionClustering(10, random_state=0).fit(scene.X))
         rejector, reject = timed(lambda: SubspaceRANSAC(random_state=0).fit(scene.X, segmenter.labels_))
         _, chain = timed(lambda: KinematicChainEstimator(
             segmenter=GivenLabels(rejector.labels_), outlier_rejector="passthrough").fit(scene.X))
+        stages = segment + reject + chain
         error = segmentation_error(scene.labels, model.labels_)
         exact = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)["exact"]
-        rows.append((size, total))
-        print(f"{size:>7} {total:8.1f} {segment:8.1f} {reject:7.2f} {chain:6.2f} {peak:8.0f} "
-              f"{100 * error:6.2f}% {bool(exact)}", flush=True)
+        rows.append((size, total, peak))
+        print(f"{size:>7} {total:8.1f} {peak:8.0f} {100 * error:6.2f}% {str(bool(exact)):>5}   "
+              f"{100 * segment / stages:7.0f}% {100 * reject / stages:6.0f}% {100 * chain / stages:5.0f}%",
+              flush=True)
+    rows = np.array(rows)
     if len(rows) > 1:
-        sizes, times = np.log(np.array(rows)).T
-        slope = np.polyfit(sizes, times, 1)[0]
-        print(f"time grows as P^{slope:.2f} over these sizes")
+        logs = np.log(rows)
+        print(f"time grows as P^{np.polyfit(logs[:, 0], logs[:, 1], 1)[0]:.2f}, "
+              f"peak memory as P^{np.polyfit(logs[:, 0], logs[:, 2], 1)[0]:.2f} over these sizes")
+    return rows
+
+
+def compare_dense(size):
+    print(f"\ndense against sparse affinities at P = {size}")
+    print(f"{'segmenter':>32} {'graph':>7} {'error':>7} {'time (s)':>9} {'peak MB':>8}")
+    scene = person(size)
+    X_rigid, labels_rigid = make_rigid_motions(
+        n_motions=10, n_points=size // 10, n_frames=100, noise=1.0, random_state=0
+    )
+    cases = (
+        ("ArticulatedMotionClustering", ArticulatedMotionClustering, scene.X, scene.labels),
+        ("LocalSubspaceClustering", LocalSubspaceClustering, X_rigid, labels_rigid),
+    )
+    for name, estimator, X, labels in cases:
+        errors = {}
+        for graph in ("sparse", "dense"):
+            model, seconds, peak = traced(
+                lambda: estimator(10, affinity_graph=graph, random_state=0).fit(X)
+            )
+            errors[graph] = segmentation_error(labels, model.labels_)
+            print(f"{name:>32} {graph:>7} {100 * errors[graph]:6.2f}% {seconds:9.1f} {peak:8.0f}",
+                  flush=True)
+        print(f"{'':>32} difference {100 * abs(errors['sparse'] - errors['dense']):.2f} points")
+
+
+def naive_affinity(bases, dims=None, *, gamma=1.0):
+    """Local Subspace Affinity by a double loop over pairs: the baseline."""
+    n = bases.shape[0]
+    affinity = np.ones((n, n))
+    for i in range(n):
+        for j in range(i + 1, n):
+            angles = subspace_angles(bases[i], bases[j])
+            affinity[i, j] = affinity[j, i] = np.exp(-gamma * np.sum(np.sin(angles) ** 2))
+    return affinity
+
+
+def baseline(size):
+    print(f"\nLocal Subspace Affinity against a double loop with scipy.linalg.subspace_angles, P = {size}")
+    X, labels = make_rigid_motions(n_motions=10, n_points=size // 10, n_frames=100, noise=1.0,
+                                   random_state=0)
+    model = LocalSubspaceClustering(10, affinity_graph="dense", random_state=0)
+    fast, fast_fit = timed(lambda: model.fit(X).labels_.copy())
+    affinity_time = {}
+    real_affinity = _local_subspace.subspace_affinity
+
+    def timing(function, key):
+        def wrapper(*args, **kwargs):
+            result, seconds = timed(lambda: function(*args, **kwargs))
+            affinity_time[key] = seconds
+            return result
+        return wrapper
+
+    with mock.patch.object(_local_subspace, "subspace_affinity", timing(real_affinity, "fast")):
+        model.fit(X)
+    with mock.patch.object(_local_subspace, "subspace_affinity", timing(naive_affinity, "naive")):
+        slow, slow_fit = timed(lambda: model.fit(X).labels_.copy())
+    print(f"  affinity: {affinity_time['naive']:.2f} s naive, {affinity_time['fast']:.4f} s "
+          f"vectorised: {affinity_time['naive'] / affinity_time['fast']:.0f}x")
+    print(f"  whole fit: {slow_fit:.2f} s naive, {fast_fit:.3f} s vectorised: {slow_fit / fast_fit:.0f}x")
+    print(f"  same labels: {bool(np.array_equal(fast, slow))} (the two segmentations differ on "
+          f"{100 * segmentation_error(fast, slow):.2f}% of the rows; error against the truth "
+          f"{100 * segmentation_error(labels, fast):.2f}%)")
+
+
+def gemm_throughput(n=3000, repeats=3):
+    a = np.random.default_rng(0).normal(size=(n, n))
+    a @ a  # warm the threads up
+    best = min(timed(lambda: a @ a)[1] for _ in range(repeats))
+    return 2 * n**3 / best
+
+
+def matmul_share(size):
+    print(f"\nthe dense affinity's matrix product at P = {size} (rank 40, local subspaces of 4)")
+    rng = np.random.default_rng(0)
+    bases = np.linalg.qr(rng.normal(size=(size, 40, 4)))[0]
+    features = projector_features(bases)
+    best = min(timed(lambda: features @ features.T)[1] for _ in range(3))
+    # NumPy sees features @ features.T and calls a symmetric rank-k update
+    # (syrk), which computes one triangle: n**2 * k flops, half a general
+    # product's 2 * n**2 * k.
+    performed = size**2 * features.shape[1]
+    peak = gemm_throughput()
+    print(f"  features {features.shape}: {best:.2f} s; {performed / best / 1e9:.1f} GFLOP/s performed "
+          f"(symmetric product, n^2 k flops); machine's square matmul {peak / 1e9:.1f} GFLOP/s: "
+          f"{100 * performed / best / peak:.0f}% of it")
+    whole = min(timed(lambda: subspace_affinity(bases))[1] for _ in range(3))
+    print(f"  the whole dense affinity (features, product, exp): {whole:.2f} s; the product is "
+          f"{100 * best / whole:.0f}% of it")
+
+
+def plot(rows, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    ax.loglog(rows[:, 0], rows[:, 1], "o-", label="fit time (s)")
+    ax.loglog(rows[:, 0], rows[:, 2], "s-", label="peak memory (MB)")
+    ax.set_xlabel("trajectories P")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    ax.set_title("KinematicChainEstimator(10).fit, person, 100 frames")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"plot written to {path}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="*", default=[1000, 10000, 100000])
+    parser.add_argument("--compare-dense", type=int, metavar="P")
+    parser.add_argument("--baseline", type=int, metavar="P")
+    parser.add_argument("--matmul", type=int, metavar="P")
+    parser.add_argument("--plot", help="log-log plot of time and memory (needs matplotlib)")
+    args = parser.parse_args()
+    warnings.simplefilter("ignore", UserWarning)
+    if args.sizes:
+        rows = growth(args.sizes)
+        if args.plot:
+            plot(rows, args.plot)
+    if args.compare_dense:
+        compare_dense(args.compare_dense)
+    if args.baseline:
+        baseline(args.baseline)
+    if args.matmul:
+        matmul_share(args.matmul)
 
 
 if __name__ == "__main__":

@@ -40,19 +40,24 @@ print(f"{len(tracks.X)} tracks over {tracks.n_frames} frames; {complete.sum()} s
       f"{np.count_nonzero(tracks.first_frame > 0)} started after the first frame")
 
 # %%
-# The estimators take complete tracks (missing frames are not handled yet):
-# fit the chain of the tracks seen in every frame and score it against the
-# rendered truth (which link each track starts on).
-X = tracks.X[complete]
-truth = video.part_at(X[:, :2], 0)
+# Fit the chain of every track, those lost and found included: the chain
+# estimator takes ``NaN`` frames as they are (tracks seen in fewer than 8
+# frames get -1). Each track is scored against the rendered truth: the link
+# it starts on.
+points = tracks.X.reshape(len(tracks.X), -1, 2)
+starts = points[np.arange(len(points)), tracks.first_frame]
+truth = np.array([video.part_at(p, f)[0] for p, f in zip(starts, tracks.first_frame)])
 on_arm = truth >= 0
-model = KinematicChainEstimator(n_clusters=3, random_state=0).fit(X[on_arm])
-print(f"misclassified {100 * segmentation_error(truth[on_arm], model.labels_):.1f}% of the tracks")
+X = tracks.X[on_arm]
+model = KinematicChainEstimator(n_clusters=3, random_state=0).fit(X)
+kept = model.labels_ >= 0
+print(f"{kept.sum()} of {len(X)} tracks on the arm kept ({np.count_nonzero(complete[on_arm])} complete); "
+      f"misclassified {100 * segmentation_error(truth[on_arm][kept], model.labels_[kept]):.1f}%")
 print(chain_scores([video.chain], model.chains_, truth[on_arm], model.labels_))
 
 # %%
 # The tracks and the recovered skeleton over the first frame of the video.
 fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
-plot_trajectories(X[on_arm], model=model, frame=0, image=video.frames[0], ax=left)
+plot_trajectories(X, model=model, frame=0, image=video.frames[0], ax=left)
 plot_chain(model.chains_[0], ax=right)
 plt.show()

@@ -140,14 +140,16 @@ def _parser():
 
     run = commands.add_parser(
         "run", parents=[common], help="track a video, fit the chain, draw it on a frame",
-        description="Track a video (OpenCV), fit the chain of the tracks seen in every "
-        "frame, print it and, with --plot, draw it over the first frame.",
+        description="Track a video (OpenCV), fit the chain of its tracks (gaps included: "
+        "tracks seen in fewer than 8 frames are left out as -1), print it and, with --plot, "
+        "draw it over the first frame.",
     )
     run.add_argument("video", metavar="VIDEO")
     run.add_argument("-k", "--n-parts", type=_number_of_parts, help="number of parts, or 'auto' (default)")
     run.add_argument("--threshold", type=_threshold, default="auto")
     run.add_argument("--out", metavar="JSON", help="write labels and chains (node-link JSON)")
-    run.set_defaults(segment_only=False, graphml=None, labels=None, complete_only=False, input=None)
+    run.add_argument("--complete-only", action="store_true", help="fit only the tracks seen in every frame")
+    run.set_defaults(segment_only=False, graphml=None, labels=None, input=None)
     return parser
 
 
@@ -237,7 +239,7 @@ def _track(args, say):
 
 
 def _tracked(args, say):
-    """Tracks of the video seen in every frame, its first frame, a name."""
+    """Tracks of the video (those seen in every frame with --complete-only), its first frame, a name."""
     try:
         from .tracking import read_video, track_features
     except ImportError as exc:
@@ -245,6 +247,10 @@ def _tracked(args, say):
     frames = read_video(args.video)
     tracks = track_features(frames, progress=not args.quiet)
     complete = ~np.isnan(tracks.X).any(axis=1)
+    if not args.complete_only:
+        say(f"tracked {len(tracks.X)} features ({int(complete.sum())} seen in every frame); "
+            f"all are fitted, gaps included")
+        return tracks.X, frames[0], args.video
     if np.count_nonzero(complete) < 2:
         raise ValueError(f"fewer than two tracks last all {len(frames)} frames of {args.video}.")
     say(f"tracked {len(tracks.X)} features; {int(complete.sum())} seen in every frame are fitted")

@@ -119,3 +119,24 @@ def test_trajectory_estimators_behave_like_sklearn_estimators_on_even_columns():
         np.testing.assert_array_equal(model.predict(X[order]), full[order])
         np.testing.assert_array_equal(pickle.loads(pickle.dumps(model)).predict(X), full)
         np.testing.assert_array_equal(model.predict(np.asfortranarray(X)), full)
+
+
+@pytest.mark.parametrize("graph", ["dense", "sparse"])
+def test_threads_do_not_change_the_result(graph):
+    scene = make_articulated("arm", noise=1.0, random_state=0)
+    fits = [
+        ArticulatedMotionClustering(5, affinity_graph=graph, random_state=0, n_jobs=n_jobs).fit(scene.X)
+        for n_jobs in (1, 2)
+    ]
+    np.testing.assert_array_equal(fits[0].labels_, fits[1].labels_)
+    assert fits[0].neighborhood_ == fits[1].neighborhood_
+    assert fits[0].residual_ == pytest.approx(fits[1].residual_)
+
+
+def test_a_random_state_instance_gives_one_result_with_or_without_threads():
+    scene = make_articulated("arm", noise=1.0, random_state=0)
+    fits = [
+        ArticulatedMotionClustering(5, random_state=np.random.RandomState(3), n_jobs=n_jobs).fit(scene.X)
+        for n_jobs in (1, 2)
+    ]
+    np.testing.assert_array_equal(fits[0].labels_, fits[1].labels_)

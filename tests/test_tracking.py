@@ -70,6 +70,22 @@ def test_video_to_tracks_to_chain(video):
     assert chain_scores([video.chain], model.chains_, labels[on_arm], model.labels_)["exact"] == 1.0
 
 
+def test_video_to_gappy_tracks_to_chain(video):
+    # Every track on the arm, those lost and found included (NaN frames).
+    tracks = track_features(video.path)
+    points = tracks.X.reshape(len(tracks.X), -1, 2)
+    starts = points[np.arange(len(points)), tracks.first_frame]
+    labels = np.array([video.part_at(p, f)[0] for p, f in zip(starts, tracks.first_frame)])
+    on_arm = labels >= 0
+    gappy = np.isnan(tracks.X[on_arm]).any(axis=1)
+    assert gappy.sum() > 0
+    model = KinematicChainEstimator(3, random_state=0).fit(tracks.X[on_arm])
+    kept = model.labels_ >= 0
+    assert kept.sum() > (~gappy).sum()  # more tracks than the complete ones
+    assert segmentation_error(labels[on_arm][kept], model.labels_[kept]) <= 0.2
+    assert chain_scores([video.chain], model.chains_, labels[on_arm], model.labels_)["exact"] == 1.0
+
+
 def test_bad_inputs(tmp_path):
     with pytest.raises(ValueError, match="No such video"):
         read_video(tmp_path / "none.avi")

@@ -142,6 +142,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         overrides both.
     random_state : int, RandomState instance or None, default=None
         Passed to the default segmenter and outlier rejector.
+    n_jobs : int, default=None
+        Passed to the default segmenter (threads for its ensemble and its
+        neighbour search). The result does not depend on it.
 
     Attributes
     ----------
@@ -226,6 +229,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         "axis_cutoff": [Interval(Real, 0, None, closed="neither")],
         "part_dim": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
         "random_state": ["random_state"],
+        "n_jobs": [Integral, None],
     }
 
     def __init__(
@@ -238,6 +242,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         axis_cutoff=20.0,
         part_dim="auto",
         random_state=None,
+        n_jobs=None,
     ):
         self.n_clusters = n_clusters
         self.segmenter = segmenter
@@ -246,6 +251,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         self.axis_cutoff = axis_cutoff
         self.part_dim = part_dim
         self.random_state = random_state
+        self.n_jobs = n_jobs
 
     @_fit_context(prefer_skip_nested_validation=False)
     def fit(self, X, y=None):
@@ -364,7 +370,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                     "configured with it."
                 )
             self.segmenter_ = ArticulatedMotionClustering(
-                self.n_clusters, random_state=self.random_state
+                self.n_clusters, random_state=self.random_state, n_jobs=self.n_jobs
             )
         else:
             self.segmenter_ = clone(self.segmenter)

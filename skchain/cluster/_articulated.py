@@ -3,9 +3,12 @@
 from numbers import Integral, Real
 
 import numpy as np
+from joblib import Parallel, delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
 from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted, validate_data
+from threadpoolctl import threadpool_limits
 
 from ..subspace import distances_to_subspaces, subspace_basis
 from ..subspace._rank import rank_from_singular_values
@@ -457,7 +460,9 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     random_state : int, RandomState instance or None, default=None
         Seeds k-means.
     n_jobs : int, default=None
-        Parallel jobs for the sparse path's neighbour search.
+        Threads for the ensemble members (members with the same number of
+        neighbours share a thread) and for the sparse path's neighbour
+        search. The result does not depend on it.
 
     Attributes
     ----------
@@ -628,8 +633,10 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
             else:
                 self.n_clusters_ = self.n_clusters
             self._check_enough_inliers(n_inliers, dim)
-            best = None
-            for member, (n_neighbors, scale) in enumerate(neighborhoods):
+            seeds = _member_seeds(self.random_state, len(neighborhoods))
+
+            def fit_member(member):
+                n_neighbors, scale = neighborhoods[member]
                 affinity = first if member == 0 and first is not None else member_affinity(
                     n_neighbors, scale
                 )
@@ -637,7 +644,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
                     spectral_embedding(affinity, self.n_clusters_),
                     self.n_clusters_,
                     n_init=self.n_init,
-                    random_state=self.random_state,
+                    random_state=seeds[member],
                 )
                 labels, plain_iter = k_subspaces(
                     X_in, labels, self.n_clusters_, dim, max_iter=self.max_iter
@@ -646,9 +653,12 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
                     X_in, labels, self.n_clusters_, dim, max_iter=self.max_iter, leave_one_out=True
                 )
                 cost = total_residual(X_in, labels, self.n_clusters_, dim)
-                if best is None or cost < best[0]:
-                    neighborhood = (min(n_neighbors, n_inliers - 1), scale)
-                    best = (cost, labels, affinity, neighborhood, plain_iter + loo_iter)
+                neighborhood = (min(n_neighbors, n_inliers - 1), scale)
+                return cost, labels, affinity, neighborhood, plain_iter + loo_iter
+
+            results = _run_members(fit_member, neighborhoods, self.n_jobs)
+            # The first of the smallest residuals, as a loop in member order.
+            best = results[int(np.argmin([result[0] for result in results]))]
         self.residual_, labels, self.affinity_matrix_, self.neighborhood_, self.n_iter_ = best
         if outside is not None:  # what the principal coordinates left out
             self.residual_ += float(outside[inliers].sum())
@@ -718,6 +728,46 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
         X = X.astype(np.float64, copy=False)
         return X, distances_to_subspaces(X, self.subspaces_)
+
+
+def _member_seeds(random_state, n_members):
+    """One k-means seed per ensemble member, fixed before any member runs.
+
+    An int or None serves every member as it is; a RandomState instance is
+    drawn from once, in member order, so that members running in parallel
+    threads get the same seeds as in a loop.
+    """
+    if random_state is None or isinstance(random_state, Integral):
+        return [random_state] * n_members
+    seeds = check_random_state(random_state).randint(np.iinfo(np.int32).max, size=n_members)
+    return [int(seed) for seed in seeds]
+
+
+def _run_members(fit_member, neighborhoods, n_jobs):
+    """Fit every ensemble member; with ``n_jobs``, in threads.
+
+    Members with the same number of neighbours share the sparse path's
+    residuals, so each such group runs in one thread, in order. NumPy
+    releases the GIL in the batched products and decompositions that
+    dominate a member, and BLAS is held to one thread meanwhile so that
+    the threads do not oversubscribe the cores.
+    """
+    members = range(len(neighborhoods))
+    if effective_n_jobs(n_jobs) == 1:
+        return [fit_member(member) for member in members]
+    groups = {}
+    for member in members:
+        groups.setdefault(neighborhoods[member][0], []).append(member)
+    with threadpool_limits(limits=1):
+        grouped = Parallel(n_jobs=n_jobs, prefer="threads")(
+            delayed(lambda group: [fit_member(member) for member in group])(group)
+            for group in groups.values()
+        )
+    results = [None] * len(neighborhoods)
+    for group, fitted in zip(groups.values(), grouped):
+        for member, result in zip(group, fitted):
+            results[member] = result
+    return results
 
 
 def _check_neighborhoods(neighborhoods):

@@ -331,7 +331,7 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         if not sparse_graph:
             neighbours = self._sphere_neighbours(sphere, n_neighbors + 1)
             local_bases = self._local_subspaces(sphere, neighbours)
-            affinity = subspace_affinity(local_bases) ** self.gamma
+            affinity = subspace_affinity(local_bases, gamma=self.gamma)
             return keep_strongest(affinity, self.affinity_neighbors)
         n_candidates = min(self._n_candidates(), n_samples - 1)
         neighbours = self._sphere_neighbours(sphere, max(n_neighbors, n_candidates) + 1)

@@ -31,7 +31,7 @@ def projector_features(bases):
     return projectors[:, rows, cols] * weights
 
 
-def subspace_affinity(bases, dims=None, *, other=None, other_dims=None):
+def subspace_affinity(bases, dims=None, *, other=None, other_dims=None, gamma=1.0):
     """Local Subspace Affinity ``exp(-sum(sin(theta)**2))`` between subspaces.
 
     ``theta`` are the principal angles between two subspaces. For all pairs
@@ -48,6 +48,9 @@ def subspace_affinity(bases, dims=None, *, other=None, other_dims=None):
     other, other_dims : optional
         A second set of bases (and dimensions); the affinity is then between
         ``bases`` and ``other``. Defaults to ``bases`` itself.
+    gamma : float, default=1.0
+        Sharpness: the affinity is ``exp(-gamma * sum(sin(theta)**2))``,
+        the ``gamma``-th power of the plain one, computed in one pass.
 
     Returns
     -------
@@ -80,11 +83,18 @@ def subspace_affinity(bases, dims=None, *, other=None, other_dims=None):
             other_dims = np.full(other.shape[0], other.shape[2])
     features = projector_features(bases)
     other_features = features if other is bases else projector_features(other)
-    sum_cos2 = features @ other_features.T
-    sum_sin2 = np.minimum(dims[:, None], np.asarray(other_dims)[None, :]) - sum_cos2
+    # One n x n array, updated in place: at 10,000 subspaces each extra
+    # pass over it costs as much as a third of the product.
+    affinity = features @ other_features.T  # sum of cos^2
+    other_dims = np.asarray(other_dims)
+    if np.all(dims == dims[0]) and np.all(other_dims == dims[0]):
+        np.subtract(affinity, dims[0], out=affinity)  # -sum(sin^2)
+    else:
+        affinity -= np.minimum(dims[:, None], other_dims[None, :])
     # Rounding can push identical subspaces a hair below zero.
-    np.maximum(sum_sin2, 0.0, out=sum_sin2)
-    return np.exp(-sum_sin2)
+    np.minimum(affinity, 0.0, out=affinity)
+    affinity *= gamma
+    return np.exp(affinity, out=affinity)
 
 
 # Pairs processed at once by candidate_affinity: bounds its gathered bases.
