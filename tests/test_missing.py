@@ -3,8 +3,11 @@
 import numpy as np
 import pytest
 
-from skchain import KinematicChainEstimator
-from skchain.datasets import make_articulated
+from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
+from skchain.cluster import ArticulatedMotionClustering
+from sklearn.base import clone
+
+from skchain.datasets import make_articulated, make_rigid_motions
 from skchain.metrics import chain_scores, segmentation_error
 from skchain.missing import (
     MIN_OBSERVED_FRAMES,
@@ -102,15 +105,86 @@ def test_nothing_long_enough_is_a_clear_error():
         read_gaps(X)
 
 
-def test_all_nan_row_is_an_outlier():
+@pytest.mark.parametrize("make", [
+    lambda: KinematicChainEstimator(n_clusters=5, random_state=0),
+    lambda: ArticulatedMotionClustering(5, random_state=0),
+    lambda: LocalSubspaceClustering(5, random_state=0),
+], ids=["chain", "articulated", "lsa"])
+def test_all_nan_row_is_an_outlier(make):
     scene = make_articulated("arm", noise=0.5, random_state=0)
     X = scene.X.copy()
     X[5] = np.nan
     with pytest.warns(UserWarning, match="fewer than 8"):
-        model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(X)
+        model = make().fit(X)
     assert model.labels_[5] == -1
+    assert np.all(model.labels_[np.arange(len(X)) != 5] >= 0) or isinstance(model, KinematicChainEstimator)
 
 
+def test_ransac_marks_an_unobserved_track_as_an_outlier():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    X = scene.X.copy()
+    X[5] = np.nan
+    with pytest.warns(UserWarning, match="fewer than 8"):
+        model = SubspaceRANSAC(random_state=0).fit(X, scene.labels)
+    assert model.labels_[5] == -1
+    assert model.inlier_mask_.sum() >= len(X) - 5
+
+
+def _lose_stretches(X, fraction, rng):
+    """Each track unobserved over one random stretch of ``fraction`` of the frames."""
+    X = X.copy()
+    n_frames = X.shape[1] // 2
+    length = int(fraction * n_frames)
+    for row, start in enumerate(rng.integers(0, n_frames - length + 1, size=len(X))):
+        X[row, 2 * start:2 * (start + length)] = np.nan
+    return X
+
+
+def _check_gappy_segmentation(model, X_gappy, X_complete, labels, margin):
+    on_gaps = clone(model).fit(X_gappy)
+    on_complete = clone(model).fit(X_complete)
+    error = segmentation_error(labels, on_gaps.labels_)
+    assert error <= segmentation_error(labels, on_complete.labels_) + margin
+    # Predicting the training tracks on their observed frames mostly agrees.
+    kept = on_gaps.labels_ >= 0
+    assert np.mean(on_gaps.predict(X_gappy)[kept] == on_gaps.labels_[kept]) > 0.9
+    assert np.isfinite(on_gaps.score(X_gappy))
+
+
+def test_articulated_segmenter_takes_gappy_tracks():
+    # The person at 1 px, 30% of the entries lost in stretches: segmented on
+    # the neighbours' fill, against the same scene complete.
+    gappy = make_articulated("human", noise=1.0, missing_fraction=0.3, random_state=0)
+    complete = make_articulated("human", noise=1.0, random_state=0)
+    model = ArticulatedMotionClustering(10, random_state=0)
+    _check_gappy_segmentation(model, gappy.X, complete.X, gappy.labels, 0.05)
+
+
+def test_local_subspace_clustering_takes_gappy_tracks():
+    X, labels = make_rigid_motions(n_motions=3, n_points=60, n_frames=30, noise=0.5, random_state=0)
+    gappy = _lose_stretches(X, 0.3, np.random.default_rng(0))
+    model = LocalSubspaceClustering(3, random_state=0)
+    _check_gappy_segmentation(model, gappy, X, labels, 0.02)
+    transformed = clone(model).fit(gappy).transform(gappy)
+    assert np.isnan(transformed[:, :-1]).sum() == np.isnan(gappy).sum()
+
+
+def test_ransac_on_gappy_tracks_keeps_the_inliers_and_finds_outliers():
+    # 10% random-walk outliers, each given to a random part (as a segmenter
+    # would), 30% of the entries lost: against the same scene complete.
+    kwargs = dict(noise=1.0, outlier_fraction=0.1, random_state=0)
+    gappy = make_articulated("human", missing_fraction=0.3, **kwargs)
+    complete = make_articulated("human", **kwargs)
+    outliers = gappy.labels < 0
+    given = np.where(outliers, np.random.default_rng(0).integers(0, 10, len(outliers)), gappy.labels)
+    on_gaps = SubspaceRANSAC(random_state=0).fit(gappy.X, given)
+    on_complete = SubspaceRANSAC(random_state=0).fit(complete.X, given)
+    recall = np.mean(on_gaps.labels_[outliers] == -1)
+    assert recall >= np.mean(on_complete.labels_[outliers] == -1) - 0.1
+    assert np.mean(on_gaps.labels_[~outliers] >= 0) > 0.9
+    # transform measures gappy tracks on their observed frames.
+    column = on_gaps.transform(gappy.X)[:, -1]
+    assert np.mean(column[~outliers] >= 0) > 0.85
 def test_chain_with_30_percent_of_tracks_lost():
     # 1 px of noise, 30% of the entries lost in stretches (seed 0; over 20
     # seeds the benchmark measures 18 exact chains).

@@ -42,8 +42,8 @@ BAD_INPUT = {
 @pytest.mark.parametrize("estimator", ESTIMATORS)
 @pytest.mark.parametrize("case", BAD_INPUT)
 def test_bad_input_is_a_value_error_naming_the_problem(arm, estimator, case):
-    if estimator == "chain" and case == "an all-NaN row":
-        pytest.skip("legal for the chain estimator: an unobserved track becomes an outlier "
+    if case == "an all-NaN row":
+        pytest.skip("legal for trajectories: an unobserved track becomes an outlier "
                     "(tests/test_missing.py::test_all_nan_row_is_an_outlier)")
     make_input, match = BAD_INPUT[case]
     with pytest.raises(ValueError, match=match):

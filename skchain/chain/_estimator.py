@@ -9,7 +9,8 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..cluster import ArticulatedMotionClustering
-from ..missing import fit_observed_subspace, observed_frames, read_gaps
+from ..missing import fit_observed_subspace, read_gaps
+from ..missing._distances import gappy_distances
 from ..missing._parts import observed_dimension, observed_residuals
 from ..outliers import SubspaceRANSAC
 from ..subspace import distances_to_subspaces, subspace_basis
@@ -572,16 +573,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         times the free coordinates of a complete one), so that it compares
         with ``residual_thresholds_``.
         """
-        gappy = np.isnan(centred).any(axis=1)
-        if not gappy.any():
-            return distances_to_subspaces(centred, self.subspaces_)
-        observed_frames(centred)  # refuses half-observed frames
-        distances = distances_to_subspaces(np.nan_to_num(centred), self.subspaces_)
-        weights = (~np.isnan(centred[gappy])).astype(float)
-        rms = observed_residuals(centred[gappy], weights, self.subspaces_)
-        free = np.array([centred.shape[1] - basis.shape[1] for basis in self.subspaces_])
-        distances[gappy] = rms * np.sqrt(np.maximum(free, 1))
-        return distances
+        return gappy_distances(centred, self.subspaces_)
 
     def _score_geometry(self, X):
         centred, _ = self._trajectories(X)

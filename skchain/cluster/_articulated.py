@@ -10,6 +10,8 @@ from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
+from ..missing import read_gaps
+from ..missing._distances import gappy_distances
 from ..subspace import distances_to_subspaces, subspace_basis
 from ..subspace._rank import rank_from_singular_values
 from ..utils._scoring import SubspaceScoreMixin
@@ -406,8 +408,12 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     trajectories at 1% image-extent noise, where
     :class:`LocalSubspaceClustering` misclassifies about 22%; on
     independent motions (Hopkins 155) prefer
-    :class:`LocalSubspaceClustering`. It assumes complete trajectories of
-    rigid parts (a non-rigid part spans more than ``subspace_dim``).
+    :class:`LocalSubspaceClustering`. It assumes rigid parts (a non-rigid
+    part spans more than ``subspace_dim``). Trajectories with ``NaN``
+    frames are segmented with their gaps filled from their image neighbours
+    (:func:`~skchain.missing.read_gaps`); those seen in fewer than 8 frames
+    get -1. Above 5,000 trajectories it compares each only with its nearest
+    ones (``affinity_graph``).
 
     Read more in the :ref:`User Guide <segmentation>`.
 
@@ -557,8 +563,25 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         -------
         self : object
         """
-        X = validate_trajectories(self, X)
-        warn_degenerate_trajectories(X)
+        X = validate_trajectories(self, X, allow_nan=True)
+        gaps = read_gaps(X)
+        if gaps.complete:
+            warn_degenerate_trajectories(X)
+            return self._fit_rows(X)
+        # Tracks seen too briefly to place are outliers; the others are
+        # segmented with their gaps filled from their image neighbours.
+        rows = gaps.filled[gaps.kept]
+        warn_degenerate_trajectories(rows)
+        self._fit_rows(rows)
+        labels, scores = self.labels_, self.outlier_scores_
+        self.labels_ = np.full(len(X), -1)
+        self.labels_[gaps.kept] = labels
+        self.outlier_scores_ = np.full(len(X), np.nan)
+        self.outlier_scores_[gaps.kept] = scores
+        return self
+
+    def _fit_rows(self, X):
+        """Segment complete trajectories (the whole of ``fit`` without gaps)."""
         n_samples = X.shape[0]
         auto = self.n_clusters == "auto"
         if not auto:
@@ -708,8 +731,8 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         distances : ndarray of shape (n_trajectories, n_clusters)
         """
         check_is_fitted(self)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        return distances_to_subspaces(X.astype(np.float64, copy=False), self.subspaces_)
+        X = validate_trajectories(self, X, reset=False, allow_nan=True)
+        return gappy_distances(X, self.subspaces_)
 
     def predict(self, X):
         """Part of each trajectory by nearest subspace.
@@ -725,9 +748,14 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         return self.subspace_distances(X).argmin(axis=1)
 
     def _score_geometry(self, X):
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        X = X.astype(np.float64, copy=False)
-        return X, distances_to_subspaces(X, self.subspaces_)
+        X = validate_trajectories(self, X, reset=False, allow_nan=True)
+        return np.nan_to_num(X), gappy_distances(X, self.subspaces_)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        # NaN marks unobserved frames (skchain.missing); infinities are refused.
+        tags.input_tags.allow_nan = True
+        return tags
 
 
 def _member_seeds(random_state, n_members):

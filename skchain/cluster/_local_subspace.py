@@ -7,13 +7,15 @@ from sklearn.base import BaseEstimator, ClusterMixin, TransformerMixin, _fit_con
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from ..missing import read_gaps
+from ..missing._distances import gappy_distances
 from ..subspace import subspace_affinity
 from ..subspace._affinity import candidate_affinity
 from ..subspace._rank import rank_from_singular_values
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import feature_names_with_segment, with_segment_column
 from ..utils._threads import serial_if_small
-from ..utils._validation import check_n_clusters
+from ..utils._validation import check_even_columns, check_n_clusters
 from ._n_clusters import eigengap_n_clusters
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
 from ._sparse_graph import AFFINITY_GRAPHS, nearest_rows, self_first, strongest_graph, use_sparse
@@ -38,6 +40,11 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
     5. optionally refine: fit one affine subspace of dimension
        ``segment_dim`` per segment, robustly, and move the rows that fit
        another segment's subspace much better than their own.
+
+    Trajectories with ``NaN`` frames (unobserved) are segmented with their
+    gaps filled from their neighbours (:func:`~skchain.missing.read_gaps`);
+    those seen in fewer than 8 frames get the label -1. Other data must be
+    finite.
 
     Read more in the :ref:`User Guide <segmentation>`.
 
@@ -273,8 +280,25 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         self : object
             The fitted estimator.
         """
-        X = validate_data(self, X, dtype=[np.float64, np.float32], ensure_min_samples=2)
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], ensure_min_samples=2,
+            ensure_all_finite="allow-nan",
+        )
         X = X.astype(np.float64, copy=False)
+        if not np.isnan(X).any():
+            return self._fit_rows(X)
+        check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory; other data must be finite.")
+        # Tracks seen too briefly to place get -1; the others are segmented
+        # with their gaps filled from their neighbours (skchain.missing).
+        gaps = read_gaps(X)
+        self._fit_rows(gaps.filled[gaps.kept])
+        labels = self.labels_
+        self.labels_ = np.full(len(X), -1)
+        self.labels_[gaps.kept] = labels
+        return self
+
+    def _fit_rows(self, X):
+        """Segment complete rows (the whole of ``fit`` without gaps)."""
         n_samples = X.shape[0]
         auto = self.n_clusters == "auto"
         if not auto:
@@ -397,10 +421,14 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
 
     def _validated(self, X):
         check_is_fitted(self)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], reset=False, ensure_all_finite="allow-nan"
+        )
         return X.astype(np.float64, copy=False)
 
     def _distances(self, rows):
+        if np.isnan(rows).any():  # gappy trajectories: on their observed frames
+            return gappy_distances(rows, self.subspaces_, self.segment_means_)
         return affine_distances(rows, self.segment_means_, self.subspaces_)
 
     def fit_transform(self, X, y=None):
@@ -420,8 +448,7 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
             ``X``, then the segment of each row.
         """
         self.fit(X)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
-        return with_segment_column(X.astype(np.float64, copy=False), self.labels_)
+        return with_segment_column(self._validated(X), self.labels_)
 
     def transform(self, X):
         """``X`` with the segment of each row (:meth:`predict`) as a last column.
@@ -480,4 +507,5 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
 
     def _score_geometry(self, X):
         rows = self._validated(X)
-        return rows, self._distances(rows)
+        return np.nan_to_num(rows), self._distances(rows)
+

@@ -9,6 +9,8 @@ from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from ..missing import read_gaps
+from ..missing._distances import gappy_distances
 from ..subspace import distances_to_subspaces
 from ..subspace._distance import nearest_within, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
@@ -19,6 +21,7 @@ from ..utils._segment_column import (
     split_segment_column,
     with_segment_column,
 )
+from ..utils._validation import check_even_columns
 
 # Inlier residuals of Gaussian noise concentrate near their median (they are
 # chi-distributed with 2F - d degrees of freedom), so a small multiple of the
@@ -40,6 +43,12 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
     wins, is refitted to its inliers by least squares, and the
     trajectories farther from it than ``residual_threshold`` get the label
     -1. Rows are never dropped: ``labels_`` has one entry per row of ``X``.
+
+    Trajectories with ``NaN`` frames (unobserved) are sampled and fitted with
+    their gaps filled from their image neighbours
+    (:func:`~skchain.missing.read_gaps`), and :meth:`transform` measures
+    them on their observed frames; those seen in fewer than 8 frames are
+    outliers.
 
     Parameters
     ----------
@@ -168,7 +177,8 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
         self : object
         """
         X = validate_data(
-            self, X, dtype=[np.float64, np.float32], ensure_min_samples=2, ensure_min_features=2
+            self, X, dtype=[np.float64, np.float32], ensure_min_samples=2, ensure_min_features=2,
+            ensure_all_finite="allow-nan",
         )
         X = X.astype(np.float64, copy=False)
         self.segment_source_ = self._segment_source(y)
@@ -186,6 +196,13 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
                 ) from exc
         else:
             labels = check_segment_labels(y, X.shape[0])
+        if np.isnan(X).any():
+            # Subspaces are sampled and fitted on the gaps filled from image
+            # neighbours (as the chain estimator does); tracks seen too
+            # briefly to place are outliers.
+            check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory.")
+            gaps = read_gaps(X)
+            X, labels = gaps.filled, np.where(gaps.kept, labels, -1)
         rng = check_random_state(self.random_state)
         self.segments_ = self._fittable_segments(labels, X.shape[1])
         self.labels_ = np.full(X.shape[0], -1)
@@ -236,7 +253,9 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
             The trajectories, then ``labels_`` (-1 for outliers).
         """
         self.fit(X, y)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], reset=False, ensure_all_finite="allow-nan"
+        )
         trajectories = X[:, :-1] if self.segment_source_ == "column" else X
         return with_segment_column(trajectories.astype(np.float64, copy=False), self.labels_)
 
@@ -261,18 +280,20 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
             The trajectories, then the segment column.
         """
         check_is_fitted(self)
-        X = validate_data(self, X, dtype=[np.float64, np.float32], reset=False)
+        X = validate_data(
+            self, X, dtype=[np.float64, np.float32], reset=False, ensure_all_finite="allow-nan"
+        )
         X = X.astype(np.float64, copy=False)
         if self.segment_source_ == "column":
             X, given = split_segment_column(X)
-            distances = distances_to_subspaces(X, self.subspaces_)
+            distances = gappy_distances(X, self.subspaces_)
             index = np.searchsorted(self.segments_, given).clip(0, max(len(self.segments_) - 1, 0))
             fits = np.isin(given, self.segments_) & (
                 distances[np.arange(len(X)), index] <= self.residual_thresholds_[index]
             )
         else:
-            distances = distances_to_subspaces(X, self.subspaces_)
-            index, fits = nearest_within(distances, X, self.residual_thresholds_)
+            distances = gappy_distances(X, self.subspaces_)
+            index, fits = nearest_within(distances, np.nan_to_num(X), self.residual_thresholds_)
         labels = np.where(fits, self.segments_[index], -1)
         return with_segment_column(X, labels)
 
