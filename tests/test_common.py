@@ -9,8 +9,10 @@ from skchain.cluster import ArticulatedMotionClustering
 # an (x, y) pair per frame, and reject an odd number of columns with a
 # ValueError by design. These checks feed data with 1, 3 or 5 columns; their
 # substance (dtypes, untouched input and parameters, predict invariant to
-# batching and row order, pickling, F-ordered input, NaN) is tested on
+# batching and row order, pickling, F-ordered input) is tested on
 # trajectories in test_articulated_clustering.py and test_chain.py instead.
+# Both take NaN (unobserved frames), so the NaN check does not run on them;
+# infinities are tested in test_validation.py.
 _ODD_COLUMNS = {
     name: "needs an even number of columns (x, y per frame); the check uses an odd one"
     for name in (
@@ -18,7 +20,6 @@ _ODD_COLUMNS = {
         "check_dont_overwrite_parameters",
         "check_estimators_dtypes",
         "check_pipeline_consistency",
-        "check_estimators_nan_inf",
         "check_estimators_pickle",
         "check_f_contiguous_array_estimator",
         "check_methods_sample_order_invariance",

@@ -110,7 +110,7 @@ def image_neighbours(X, n_neighbors, *, n_jobs=None):
     rank = rank_from_singular_values(singular_values, X.shape, method="noise")
     coords = centred @ axes[:, ::-1][:, : max(rank, 3)]
     n_neighbors = min(n_neighbors, X.shape[0] - 1)
-    return self_first(nearest_rows(coords, n_neighbors + 1, n_jobs=n_jobs))
+    return self_first(nearest_rows(coords, n_neighbors + 1, tree=True, n_jobs=n_jobs))
 
 
 def _inlier_neighbours(order, inliers, width):
@@ -412,7 +412,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
     part spans more than ``subspace_dim``). Trajectories with ``NaN``
     frames are segmented with their gaps filled from their image neighbours
     (:func:`~skchain.missing.read_gaps`); those seen in fewer than 8 frames
-    get -1. Above 5,000 trajectories it compares each only with its nearest
+    get -1. Above 1,000 trajectories it compares each only with its nearest
     ones (``affinity_graph``).
 
     Read more in the :ref:`User Guide <segmentation>`.
@@ -445,7 +445,7 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         (root-mean-square distance over frames, found by a tree search),
         and keeps the strongest affinities in a sparse matrix whose
         spectral embedding is solved by Lanczos iteration: linear time and
-        memory. ``"auto"`` is sparse above 5,000 trajectories (when
+        memory. ``"auto"`` is sparse above 1,000 trajectories (when
         ``affinity_neighbors`` is set).
     n_candidates : int or None, default=None
         Trajectories each one is compared with on the sparse path (at

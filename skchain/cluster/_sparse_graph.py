@@ -15,15 +15,19 @@ from sklearn.neighbors import NearestNeighbors
 
 AFFINITY_GRAPHS = ("auto", "dense", "sparse")
 
-# affinity_graph="auto" goes sparse above this many rows: a dense affinity
-# of 5,000 rows is 200 MB, and its eigendecomposition takes seconds.
-SPARSE_ABOVE = 5_000
+# affinity_graph="auto" goes sparse above this many rows. Measured on the
+# person (3 seeds, 1 px), dense against sparse articulated segmentation:
+# 1.70% / 1.87% misclassified in 4.8 s / 1.7 s at 1,000 trajectories,
+# 1.13% / 0.92% in 24.5 s / 2.0 s at 2,000; the dense cost grows as n**2.
+SPARSE_ABOVE = 1_000
 
-# Above this many rows, nearest neighbours are found with a ball tree
-# instead of by brute force (whose cost is quadratic): trajectories of a
-# rigid part lie on a low-dimensional manifold (a surface patch moving
-# rigidly), where trees prune well (measured at 10,000 trajectories of the
-# person: 0.50 s against 1.02 s for 100 neighbours).
+# Above this many rows, nearest_rows(tree=True) searches with a ball tree
+# instead of by brute force (whose cost is quadratic). Trajectories of a
+# rigid part lie on a low-dimensional manifold in the image (a surface patch
+# moving rigidly), where trees prune well: 100 neighbours of 10,000 tracks of
+# the person in 0.50 s against 1.02 s, 50 of 100,000 in 5.9 s against 22.4 s.
+# Not on the LSA sphere, where rows of independent motions are all about
+# sqrt(2) apart: 12 s by tree against 0.3 s by brute force at 10,000.
 _TREE_ABOVE = 5_000
 
 # Rows of candidates processed at once: bounds the gathered temporaries.
@@ -50,12 +54,11 @@ def use_sparse(option, n_samples, affinity_neighbors):
     return option == "sparse"
 
 
-def nearest_rows(points, n_neighbors, *, queries=None, n_jobs=None):
+def nearest_rows(points, n_neighbors, *, queries=None, tree=False, n_jobs=None):
     """Indices of each query's ``n_neighbors`` nearest rows of ``points``, nearest first.
 
-    Euclidean distance. Exact for small inputs; above ``_TREE_ABOVE`` rows
-    a ball tree on ``points`` itself (exact as well, faster when the rows
-    lie near a low-dimensional manifold).
+    Euclidean distance, exact: by brute force (blocked matrix products), or
+    with ``tree`` and more than ``_TREE_ABOVE`` rows by a ball tree.
 
     Parameters
     ----------
@@ -64,13 +67,16 @@ def nearest_rows(points, n_neighbors, *, queries=None, n_jobs=None):
     queries : ndarray of shape (n_queries, n_dims), default=None
         Defaults to ``points`` (each row then comes first among its own
         neighbours, unless an exact duplicate precedes it).
+    tree : bool, default=False
+        Whether the rows lie near a low-dimensional manifold, where a tree
+        search beats brute force.
     n_jobs : int, default=None
 
     Returns
     -------
     indices : ndarray of shape (n_queries, n_neighbors)
     """
-    algorithm = "ball_tree" if points.shape[0] > _TREE_ABOVE else "brute"
+    algorithm = "ball_tree" if tree and points.shape[0] > _TREE_ABOVE else "brute"
     search = NearestNeighbors(n_neighbors=n_neighbors, algorithm=algorithm, n_jobs=n_jobs)
     search.fit(points)
     _, indices = search.kneighbors(points if queries is None else queries)
