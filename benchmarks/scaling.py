@@ -22,6 +22,7 @@ Four parts, each printed as a table (every figure measured here):
    machine's measured matrix-multiply throughput.
 
     python benchmarks/scaling.py --sizes 1000 10000 100000 --plot scaling.png
+    python benchmarks/scaling.py --sizes 10000 --n-jobs 2
     python benchmarks/scaling.py --sizes --compare-dense 10000 --baseline 1000 --matmul 10000
 """
 
@@ -65,16 +66,20 @@ def person(size, seed=0):
     return make_articulated("human", n_points=size // 10, n_frames=100, noise=1.0, random_state=seed)
 
 
-def growth(sizes):
-    print("KinematicChainEstimator(10).fit on the person (10 parts, 100 frames, 1 px)")
+def growth(sizes, n_jobs=None):
+    print(f"KinematicChainEstimator(10, n_jobs={n_jobs}).fit on the person (10 parts, 100 frames, 1 px)")
     print(f"{'P':>7} {'fit (s)':>8} {'peak MB':>8} {'error':>7} {'exact':>5}   "
           f"{'segment':>8} {'reject':>7} {'chain':>6}  (share of the stages' time)")
     rows = []
     for size in sizes:
         scene = person(size)
-        model, total, peak = traced(lambda: KinematicChainEstimator(10, random_state=0).fit(scene.X))
+        model, total, peak = traced(
+            lambda: KinematicChainEstimator(10, random_state=0, n_jobs=n_jobs).fit(scene.X)
+        )
         # The stages on their own, with the same inputs the fit gave them.
-        segmenter, segment = timed(lambda: ArticulatedMotionClustering(10, random_state=0).fit(scene.X))
+        segmenter, segment = timed(
+            lambda: ArticulatedMotionClustering(10, random_state=0, n_jobs=n_jobs).fit(scene.X)
+        )
         rejector, reject = timed(lambda: SubspaceRANSAC(random_state=0).fit(scene.X, segmenter.labels_))
         _, chain = timed(lambda: KinematicChainEstimator(
             segmenter=GivenLabels(rejector.labels_), outlier_rejector="passthrough").fit(scene.X))
@@ -150,9 +155,10 @@ def baseline(size):
     print(f"  affinity: {affinity_time['naive']:.2f} s naive, {affinity_time['fast']:.4f} s "
           f"vectorised: {affinity_time['naive'] / affinity_time['fast']:.0f}x")
     print(f"  whole fit: {slow_fit:.2f} s naive, {fast_fit:.3f} s vectorised: {slow_fit / fast_fit:.0f}x")
-    print(f"  same labels: {bool(np.array_equal(fast, slow))} (the two segmentations differ on "
-          f"{100 * segmentation_error(fast, slow):.2f}% of the rows; error against the truth "
-          f"{100 * segmentation_error(labels, fast):.2f}%)")
+    # k-means may number the same clusters differently: compare partitions.
+    print(f"  same segmentation: {bool(segmentation_error(fast, slow) == 0)} (identical label "
+          f"arrays: {bool(np.array_equal(fast, slow))}); error against the truth "
+          f"{100 * segmentation_error(labels, fast):.2f}%")
 
 
 def gemm_throughput(n=3000, repeats=3):
@@ -205,11 +211,12 @@ def main():
     parser.add_argument("--compare-dense", type=int, metavar="P")
     parser.add_argument("--baseline", type=int, metavar="P")
     parser.add_argument("--matmul", type=int, metavar="P")
+    parser.add_argument("--n-jobs", type=int, help="threads for the segmenter's ensemble (default: none)")
     parser.add_argument("--plot", help="log-log plot of time and memory (needs matplotlib)")
     args = parser.parse_args()
     warnings.simplefilter("ignore", UserWarning)
     if args.sizes:
-        rows = growth(args.sizes)
+        rows = growth(args.sizes, args.n_jobs)
         if args.plot:
             plot(rows, args.plot)
     if args.compare_dense:

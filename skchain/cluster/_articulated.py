@@ -52,6 +52,10 @@ _RANK_MARGIN = 10
 # a 10,000-trajectory fit).
 _LOO_MAX_ROWS = 200
 
+# A segment with more than this many times as many rows as columns gets
+# its basis and residual from the Gram matrix of its columns.
+_GRAM_ROWS = 4
+
 # A neighbourhood's singular value below this fraction of its largest is
 # rounding error: a Gram eigenvalue carries half the digits of an SVD's.
 _GRAM_RTOL = 1e-6
@@ -326,7 +330,7 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
                 distances[members] = np.inf
                 distances[members, k] = 0.0
                 continue
-            basis = subspace_basis(X[members], dim)
+            basis = _segment_basis(X[members], dim)
             distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
             if leave_one_out and members.size <= _LOO_MAX_ROWS:
                 distances[members, k] = _leave_one_out_residuals(X[members], dim)
@@ -336,6 +340,20 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
             break
         labels = new
     return labels, n_iter
+
+
+def _segment_basis(rows, dim):
+    """A segment's ``dim``-dimensional basis, by the small Gram matrix when the segment is tall.
+
+    The sparse path's segments are thousands of rows of a few dozen
+    principal coordinates: the eigenvectors of ``rows.T @ rows`` give the
+    same basis several times faster than an SVD of the rows (k-subspaces
+    fits one per segment per round). Short segments take the SVD.
+    """
+    if rows.shape[0] <= _GRAM_ROWS * rows.shape[1]:
+        return subspace_basis(rows, dim)
+    _, vectors = np.linalg.eigh(rows.T @ rows)
+    return vectors[:, ::-1][:, :dim]
 
 
 def _reseed_starved(X, labels, distances, n_clusters, dim):
@@ -375,8 +393,13 @@ def total_residual(X, labels, n_clusters, dim):
     for k in range(n_clusters):
         rows = X[labels == k]
         if rows.shape[0] > dim:
-            s = np.linalg.svd(rows, compute_uv=False)
-            total += float(np.sum(s[dim:] ** 2))
+            if rows.shape[0] > _GRAM_ROWS * rows.shape[1]:
+                # ||rows||^2 less the dim largest eigenvalues of the Gram matrix.
+                values = np.linalg.eigvalsh(rows.T @ rows)
+                total += max(float(np.einsum("ij,ij->", rows, rows) - values[-dim:].sum()), 0.0)
+            else:
+                s = np.linalg.svd(rows, compute_uv=False)
+                total += float(np.sum(s[dim:] ** 2))
     return total
 
 
