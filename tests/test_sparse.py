@@ -193,3 +193,11 @@ def test_sparse_articulated_clustering_matches_dense_on_the_person():
         for graph in ("dense", "sparse")
     }
     assert errors["sparse"] <= errors["dense"] + 0.01, errors
+
+
+def test_strongest_graph_counts_a_repeated_candidate_once():
+    # On the LSA sphere a row can be met twice, as itself and its antipode.
+    candidates = np.array([[1, 1, 0, 2], [0, 2, 0, 1], [1, 0, 0, 2]])
+    values = np.array([[0.5, 0.5, 0.9, 0.2], [0.5, 0.3, 0.5, 0.9], [0.3, 0.2, 0.2, 0.9]])
+    dense = strongest_graph(candidates, values, 3).toarray()
+    np.testing.assert_allclose(dense, [[1.0, 0.5, 0.2], [0.5, 1.0, 0.3], [0.2, 0.3, 1.0]])

@@ -96,8 +96,8 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         spectral embedding by Lanczos iteration: linear time and memory,
         for tens of thousands of trajectories. ``"auto"`` is sparse above
         1,000 rows (when ``affinity_neighbors`` is set). On 10 rigid motions
-        of 10,000 trajectories both misclassify none, the dense one in 103 s
-        and 2.4 GB, the sparse one in 22 s and 0.1 GB
+        of 10,000 trajectories both misclassify none, the dense one in 59 s
+        and 2.4 GB, the sparse one in 3.8 s and 0.1 GB
         (``benchmarks/scaling.py --compare-dense``).
     n_candidates : int or None, default=None
         Rows each row is compared with on the sparse path; None means

@@ -111,7 +111,7 @@ def strongest_graph(candidates, values, n_keep):
     Parameters
     ----------
     candidates : ndarray of shape (n_samples, n_candidates)
-        Column indices, without the row itself.
+        Column indices; repeats and the row itself are ignored.
     values : ndarray of shape (n_samples, n_candidates)
         Affinity of each row to each of its candidates.
     n_keep : int
@@ -122,6 +122,17 @@ def strongest_graph(candidates, values, n_keep):
     """
     n_samples = candidates.shape[0]
     n_keep = min(n_keep, candidates.shape[1])
+    # A candidate listed twice (met as a row and as its antipode on the LSA
+    # sphere) or the row itself would add up in the sparse matrix: all but
+    # one copy count as no affinity.
+    by_column = np.argsort(candidates, axis=1, kind="stable")
+    sorted_candidates = np.take_along_axis(candidates, by_column, axis=1)
+    repeated = np.zeros(candidates.shape, dtype=bool)
+    repeated[:, 1:] = sorted_candidates[:, 1:] == sorted_candidates[:, :-1]
+    unwanted = np.empty_like(repeated)
+    np.put_along_axis(unwanted, by_column, repeated, axis=1)
+    unwanted |= candidates == np.arange(n_samples)[:, None]
+    values = np.where(unwanted, 0.0, values)
     strongest = np.argpartition(-values, n_keep - 1, axis=1)[:, :n_keep]
     rows = np.repeat(np.arange(n_samples), n_keep)
     cols = np.take_along_axis(candidates, strongest, axis=1).ravel()
