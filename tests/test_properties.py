@@ -107,6 +107,35 @@ def test_random_finite_input_raises_nothing_but_value_error(estimator, data):
     assert model.labels_.shape == (data.shape[0],)
 
 
+def _with_gaps(data, seen):
+    """``data`` with the frames where ``seen`` is False unobserved (NaN, x and y together)."""
+    points = data.reshape(data.shape[0], -1, 2).copy()
+    points[~seen[:, : points.shape[1]]] = np.nan
+    return points.reshape(data.shape)
+
+
+@pytest.mark.parametrize("estimator", ESTIMATORS)
+@settings(max_examples=25, deadline=None)
+@given(
+    # Enough frames (8 to 14) for tracks to be long enough to keep, and
+    # mostly observed: the gappy fit runs, not only its refusal.
+    data=st.integers(2, 40).flatmap(
+        lambda n: st.integers(8, 14).flatmap(lambda f: arrays(np.float64, (n, 2 * f), elements=_ANY))
+    ),
+    seen=arrays(np.bool_, (40, 14), elements=st.sampled_from([True, True, True, False])),
+)
+def test_random_gappy_input_raises_nothing_but_value_error(estimator, data, seen):
+    gappy = _with_gaps(data, seen[: data.shape[0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            model = ESTIMATORS[estimator]().fit(gappy)
+            predicted = model.predict(gappy)
+        except ValueError:
+            return
+    assert model.labels_.shape == predicted.shape == (data.shape[0],)
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     data=st.integers(2, 30).flatmap(
