@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 from scipy import sparse
-from scipy.linalg import eigh
 
 from skchain import LocalSubspaceClustering
 from skchain.cluster import ArticulatedMotionClustering

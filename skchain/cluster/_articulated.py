@@ -7,7 +7,7 @@ from joblib import Parallel, delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils import check_random_state
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ..missing import read_gaps
@@ -23,7 +23,15 @@ from ..utils._validation import (
 )
 from ._n_clusters import residual_n_clusters
 from ._refinement import MAD_TO_SIGMA
-from ._sparse_graph import AFFINITY_GRAPHS, blocks, nearest_rows, self_first, strongest_graph, use_sparse
+from ._sparse_graph import (
+    AFFINITY_GRAPHS,
+    blocks,
+    candidate_count,
+    nearest_rows,
+    self_first,
+    strongest_graph,
+    use_sparse,
+)
 from ._spectral import assign_labels, keep_strongest, spectral_embedding
 
 # (neighbours, affinity scale) of the ensemble members; the labelling with
@@ -614,7 +622,11 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
         sparse_graph = use_sparse(self.affinity_graph, n_samples, self.affinity_neighbors)
         # Candidates of the sparse path: enough for every local model and
         # the outlier test, and some to choose the strongest affinities from.
-        width = max(self._n_candidates(), self.outlier_neighbors, *(k for k, _ in neighborhoods))
+        width = max(
+            candidate_count(self.n_candidates, self.affinity_neighbors),
+            self.outlier_neighbors,
+            *(k for k, _ in neighborhoods),
+        )
         with serial_if_small(n_samples):
             if sparse_graph:
                 order = image_neighbours(X, width, n_jobs=self.n_jobs)
@@ -716,11 +728,6 @@ class ArticulatedMotionClustering(SubspaceScoreMixin, ClusterMixin, BaseEstimato
             for k in range(self.n_clusters_)
         ]
         return self
-
-    def _n_candidates(self):
-        if self.n_candidates is not None:
-            return self.n_candidates
-        return max(2 * (self.affinity_neighbors or 0), 50)
 
     def _check_enough_inliers(self, n_inliers, dim):
         if n_inliers < self.n_clusters_:

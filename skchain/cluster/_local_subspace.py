@@ -15,10 +15,17 @@ from ..subspace._rank import rank_from_singular_values
 from ..utils._scoring import SubspaceScoreMixin
 from ..utils._segment_column import feature_names_with_segment, with_segment_column
 from ..utils._threads import serial_if_small
-from ..utils._validation import check_even_columns, check_n_clusters
+from ..utils._validation import check_n_clusters
 from ._n_clusters import eigengap_n_clusters
 from ._refinement import REFINE_MODES, affine_distances, fit_segments, refine_labels
-from ._sparse_graph import AFFINITY_GRAPHS, nearest_rows, self_first, strongest_graph, use_sparse
+from ._sparse_graph import (
+    AFFINITY_GRAPHS,
+    candidate_count,
+    nearest_rows,
+    self_first,
+    strongest_graph,
+    use_sparse,
+)
 from ._spectral import ASSIGN_LABELS, assign_labels, keep_strongest, spectral_embedding
 
 
@@ -288,7 +295,6 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         X = X.astype(np.float64, copy=False)
         if not np.isnan(X).any():
             return self._fit_rows(X)
-        check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory; other data must be finite.")
         # Tracks seen too briefly to place get -1; the others are segmented
         # with their gaps filled from their neighbours (skchain.missing).
         gaps = read_gaps(X)
@@ -353,14 +359,20 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         sphere = self._sphere_embedding(U, singular_values, shape, rank, n_clusters)
         n_samples = sphere.shape[0]
         n_neighbors = min(self.n_neighbors, n_samples - 1)
+        n_candidates = 0
+        if sparse_graph:
+            n_candidates = min(candidate_count(self.n_candidates, self.affinity_neighbors), n_samples - 1)
+        # A trajectory and its negative lie in the same subspace, so
+        # neighbours are found among the rows and their antipodes; on the
+        # unit sphere the chord length orders neighbours as the angle does.
+        signed = np.vstack([sphere, -sphere])
+        neighbours = self_first(nearest_rows(
+            signed, max(n_neighbors, n_candidates) + 1, queries=sphere, n_jobs=self.n_jobs
+        ))
+        local_bases = self._local_subspaces(signed[neighbours[:, : n_neighbors + 1]])
         if not sparse_graph:
-            neighbours = self._sphere_neighbours(sphere, n_neighbors + 1)
-            local_bases = self._local_subspaces(sphere, neighbours)
             affinity = subspace_affinity(local_bases, gamma=self.gamma)
             return keep_strongest(affinity, self.affinity_neighbors)
-        n_candidates = min(self._n_candidates(), n_samples - 1)
-        neighbours = self._sphere_neighbours(sphere, max(n_neighbors, n_candidates) + 1)
-        local_bases = self._local_subspaces(sphere, neighbours[:, : n_neighbors + 1])
         # Candidates are rows, whichever sign the search met them with.
         candidates = neighbours[:, 1 : n_candidates + 1] % n_samples
         values = candidate_affinity(local_bases, candidates, self.local_dim_) ** self.gamma
@@ -379,28 +391,15 @@ class LocalSubspaceClustering(SubspaceScoreMixin, ClusterMixin, TransformerMixin
         norms = np.linalg.norm(coords, axis=1, keepdims=True)
         return np.divide(coords, norms, out=np.zeros_like(coords), where=norms > 0)
 
-    def _n_candidates(self):
-        if self.n_candidates is not None:
-            return self.n_candidates
-        return max(2 * self.affinity_neighbors, 50)
+    def _local_subspaces(self, neighbourhoods):
+        """Orthonormal basis of each row's local subspace, (n, rank, d).
 
-    def _sphere_neighbours(self, sphere, n_neighbors):
-        """Each row's nearest rows on the sphere, sign-blind, as indices into ``[sphere; -sphere]``.
-
-        A trajectory and its negative lie in the same subspace, so
-        neighbours are found among the rows and their antipodes; on the
-        unit sphere the chord length orders neighbours as the angle does.
+        ``neighbourhoods`` is each row and its neighbours on the sphere,
+        (n, n_neighbors + 1, rank).
         """
-        signed = np.vstack([sphere, -sphere])
-        return self_first(nearest_rows(signed, n_neighbors, queries=sphere, n_jobs=self.n_jobs))
-
-    def _local_subspaces(self, sphere, neighbours):
-        """Orthonormal basis of each row's local subspace, (n, rank, d)."""
-        rank = sphere.shape[1]
+        size, rank = neighbourhoods.shape[1:]
         # Local subspaces as large as the whole space would all coincide.
-        self.local_dim_ = int(min(self.local_dim, max(rank - 1, 1), neighbours.shape[1]))
-        signed = np.vstack([sphere, -sphere])
-        neighbourhoods = signed[neighbours]  # (n, n_neighbors + 1, rank)
+        self.local_dim_ = int(min(self.local_dim, max(rank - 1, 1), size))
         _, _, vt = np.linalg.svd(neighbourhoods, full_matrices=False)
         return np.swapaxes(vt[:, : self.local_dim_], 1, 2)
 

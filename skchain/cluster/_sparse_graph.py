@@ -54,6 +54,17 @@ def use_sparse(option, n_samples, affinity_neighbors):
     return option == "sparse"
 
 
+def candidate_count(n_candidates, affinity_neighbors):
+    """How many rows each row is compared with on the sparse path.
+
+    ``n_candidates`` if given, else ``max(2 * affinity_neighbors, 50)``:
+    enough to choose the ``affinity_neighbors`` strongest from.
+    """
+    if n_candidates is not None:
+        return n_candidates
+    return max(2 * (affinity_neighbors or 0), 50)
+
+
 def nearest_rows(points, n_neighbors, *, queries=None, tree=False, n_jobs=None):
     """Indices of each query's ``n_neighbors`` nearest rows of ``points``, nearest first.
 

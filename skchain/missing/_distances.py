@@ -3,7 +3,6 @@
 import numpy as np
 
 from ..subspace import distances_to_subspaces
-from ..utils._validation import check_even_columns
 from ._mask import observed_frames
 from ._parts import observed_residuals
 
@@ -36,7 +35,8 @@ def gappy_distances(X, bases, offsets=None):
     Raises
     ------
     ValueError
-        If a frame has only one of its x and y.
+        If a row with gaps has an odd number of columns or a frame with only
+        one of its x and y.
 
     Examples
     --------
@@ -49,8 +49,6 @@ def gappy_distances(X, bases, offsets=None):
            [3.464]])
     """
     gappy = np.isnan(X).any(axis=1)
-    if gappy.any():
-        check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory; other data must be finite.")
     if offsets is None:
         offsets = [np.zeros(X.shape[1])] * len(bases)
     distances = np.empty((X.shape[0], len(bases)))

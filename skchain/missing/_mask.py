@@ -4,6 +4,8 @@ import warnings
 
 import numpy as np
 
+from ..utils._validation import check_even_columns
+
 # A trajectory seen in fewer frames than this says too little about its motion
 # to be placed in a subspace: with a 4-dimensional motion subspace (a rigid
 # part under an affine camera) its 2 * 8 = 16 observed coordinates leave 12
@@ -28,8 +30,8 @@ def observed_frames(X):
     Raises
     ------
     ValueError
-        If a frame has an x but not a y (or the reverse), or ``X`` holds an
-        infinity.
+        If ``X`` has an odd number of columns, a frame has an x but not a y
+        (or the reverse), or ``X`` holds an infinity.
 
     Examples
     --------
@@ -38,6 +40,7 @@ def observed_frames(X):
     >>> observed_frames(np.array([[0.0, 1.0, np.nan, np.nan, 2.0, 2.0]]))
     array([[ True, False,  True]])
     """
+    check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory; other data must be finite.")
     if np.isinf(X).any():
         raise ValueError(
             "X contains infinity; mark unobserved frames with NaN (in x and y) instead."

@@ -15,13 +15,11 @@ from ..subspace import distances_to_subspaces
 from ..subspace._distance import nearest_within, rms_norm
 from ..subspace._rank import RIGID_DIM, motion_dimension
 from ..utils._segment_column import (
-    SEGMENT_COLUMN,
     check_segment_labels,
     feature_names_with_segment,
     split_segment_column,
     with_segment_column,
 )
-from ..utils._validation import check_even_columns
 
 # Inlier residuals of Gaussian noise concentrate near their median (they are
 # chi-distributed with 2F - d degrees of freedom), so a small multiple of the
@@ -200,7 +198,6 @@ class SubspaceRANSAC(TransformerMixin, BaseEstimator):
             # Subspaces are sampled and fitted on the gaps filled from image
             # neighbours (as the chain estimator does); tracks seen too
             # briefly to place are outliers.
-            check_even_columns(X, hint=" NaN marks an unobserved frame of a trajectory.")
             gaps = read_gaps(X)
             X, labels = gaps.filled, np.where(gaps.kept, labels, -1)
         rng = check_random_state(self.random_state)
