@@ -212,3 +212,12 @@ def test_gaps_leave_complete_data_alone():
     scene = make_articulated("arm", noise=0.5, random_state=0)
     gaps = read_gaps(scene.X)
     assert gaps.complete and gaps.filled is scene.X and gaps.kept.all()
+
+
+def test_a_half_observed_frame_in_predict_names_its_row():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    model = ArticulatedMotionClustering(5, random_state=0).fit(scene.X)
+    X = scene.X.copy()
+    X[2, 4] = np.nan
+    with pytest.raises(ValueError, match="trajectory 2, frame 2"):
+        model.predict(X)

@@ -54,7 +54,7 @@ def gappy_distances(X, bases, offsets=None):
     distances = np.empty((X.shape[0], len(bases)))
     complete = ~gappy
     if gappy.any():
-        observed_frames(X[gappy])  # refuses half-observed frames
+        observed_frames(X)  # refuses half-observed frames, naming the row of X
         weights = (~np.isnan(X[gappy])).astype(float)
     for k, (basis, offset) in enumerate(zip(bases, offsets)):
         if np.isnan(offset).any():
