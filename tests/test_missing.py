@@ -221,3 +221,13 @@ def test_a_half_observed_frame_in_predict_names_its_row():
     X[2, 4] = np.nan
     with pytest.raises(ValueError, match="trajectory 2, frame 2"):
         model.predict(X)
+
+
+def test_two_gappy_tracks_fill_from_each_other():
+    # One neighbour each: no local direction to fit, the fill is the other track.
+    X = np.tile(np.arange(20.0), (2, 1))
+    X[1] += 5.0
+    X[0, 4:6] = np.nan
+    filled = complete_locally(X, observed_frames(X))
+    np.testing.assert_allclose(filled[0, 4:6], X[1, 4:6])
+    np.testing.assert_array_equal(filled[1], X[1])

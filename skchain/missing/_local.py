@@ -141,7 +141,10 @@ def complete_locally(X, observed, *, n_neighbors=8, n_iter=5):
         # cannot be extrapolated far along a direction made of noise.
         variance = spread[:, :dim] ** 2 / k
         noise = np.sum(spread[:, dim:] ** 2, axis=1) / (k * max(values.shape[1] - dim, 1))
-        noise = np.maximum(noise, 1e-12 * variance[:, 0]) + 1e-300
+        # With one neighbour (two tracks in all) there is no direction to fit
+        # (dim 0): the fill is that neighbour's track.
+        floor = 1e-12 * variance[:, 0] if dim else 0.0
+        noise = np.maximum(noise, floor) + 1e-300
         directions = directions[:, :dim]
         weighted = directions * weights[:, None, :]
         gram = weighted @ directions.transpose(0, 2, 1)
