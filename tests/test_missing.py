@@ -199,6 +199,40 @@ def test_chain_with_30_percent_of_tracks_lost():
         assert np.all(np.isfinite(link)) and link.shape == (60, 2)
 
 
+def test_hull_gap_ignores_frames_where_a_part_is_not_located():
+    # The head keeps 2 of its 20 tracks (fewer than its dimension 4) in
+    # frames 20-29: whatever its fill says there, those frames carry no
+    # weight. A shift of all its rows there moves only its mean, so the gap
+    # is unchanged under the mask and huge without it.
+    from skchain.chain import center_image
+    from skchain.chain._hull_gap import hull_gap_matrix
+
+    scene = make_articulated("human", noise=1.0, random_state=0)
+    X, _ = center_image(scene.X)
+    labels, parts, dims = scene.labels, np.array([0, 1]), np.array([4, 4])
+    observed = np.ones((len(X), 60), dtype=bool)
+    head = np.flatnonzero(labels == 1)
+    observed[np.ix_(head[2:], np.arange(20, 30))] = False
+    shifted = X.copy()
+    shifted[head, 40:60] += 50.0
+    masked = hull_gap_matrix(X, labels, parts, dims, observed)[0, 1]
+    assert masked < 30.0  # linked at the neck
+    assert hull_gap_matrix(shifted, labels, parts, dims, observed)[0, 1] == pytest.approx(masked)
+    assert hull_gap_matrix(shifted, labels, parts, dims)[0, 1] > 1000.0
+
+
+def test_occluded_person_stays_one_chain():
+    # 1 px, 10% of the entries hidden by a sweeping occluder (seed 1): frames
+    # where a part was hidden used to count in the hull gaps and split the
+    # person into two chains although 0.5% of the tracks were misclassified.
+    scene = make_articulated(
+        "human", noise=1.0, missing_fraction=0.1, missing_pattern="occlusion", random_state=1
+    )
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    assert len(model.chains_) == 1
+    assert chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)["exact"] == 1.0
+
+
 def test_predict_measures_gappy_tracks_on_their_observed_frames():
     scene = make_articulated("arm", noise=0.5, missing_fraction=0.3, random_state=1)
     model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)

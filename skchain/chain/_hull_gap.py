@@ -85,11 +85,19 @@ def hull_gap_matrix(centred, labels, segments, dims, observed=None):
     seen in fewer of a part's trajectories fixes its hull there less well,
     so each coordinate of the gap is weighted by the inverse of its
     variance, ``1 / n_a(f) + 1 / n_b(f)`` with ``n(f)`` the part's
-    trajectories observed in frame ``f``.
+    trajectories observed in frame ``f``. A part seen in fewer trajectories
+    than its dimension in frame ``f`` (an occluder hiding most of it) is not
+    located there at all: its hull there is the fill's guess, whose error
+    does not shrink with the noise, so such frames carry no weight (at 1 px
+    of noise and 10% of the frames occluded, they had split 7 of 10 persons
+    into several chains).
     """
     if observed is None:
         observed = np.ones((centred.shape[0], centred.shape[1] // 2), dtype=bool)
-    counts = [np.repeat(observed[labels == segment].sum(axis=0), 2) for segment in segments]
+    counts = [
+        _located_counts(observed[labels == segment].sum(axis=0), int(dim))
+        for segment, dim in zip(segments, dims)
+    ]
     shares = [float(observed[labels == segment].mean()) for segment in segments]
     fits = [
         _affine_fit(centred[labels == segment], int(dim) - 1)
@@ -105,6 +113,11 @@ def hull_gap_matrix(centred, labels, segments, dims, observed=None):
                 counts[i], counts[j],
             )
     return gaps
+
+
+def _located_counts(per_frame, dim):
+    """Observed trajectories per coordinate; 0 in frames with fewer than ``dim`` of them."""
+    return np.repeat(np.where(per_frame >= dim, per_frame, 0), 2).astype(float)
 
 
 def _gap_statistic(fit_a, fit_b, n_a, n_b, n_features, share_a=1.0, share_b=1.0,
@@ -123,12 +136,18 @@ def _gap_statistic(fit_a, fit_b, n_a, n_b, n_features, share_a=1.0, share_b=1.0,
     sigma2 = max((rss_a + rss_b) / max(dof, 1), floor, np.finfo(float).tiny)
     counts_a = np.full(n_features, float(n_a)) if counts_a is None else counts_a
     counts_b = np.full(n_features, float(n_b)) if counts_b is None else counts_b
-    # Each coordinate's weight: the inverse variance of the two means there.
-    weight = 1.0 / (1.0 / np.maximum(counts_a, 1) + 1.0 / np.maximum(counts_b, 1))
+    # Each coordinate's weight: the inverse variance of the two means there,
+    # n_a n_b / (n_a + n_b); zero where either part is not located.
+    total = counts_a + counts_b
+    weight = np.divide(counts_a * counts_b, total, out=np.zeros(n_features), where=total > 0)
+    located = int(np.count_nonzero(weight))
+    if located == 0:
+        return float("inf")  # never located in the same frame: no evidence they meet
     root = np.sqrt(weight)
     coef, *_ = np.linalg.lstsq(
         root[:, None] * np.hstack([dirs_a, -dirs_b]), root * (mean_b - mean_a), rcond=None
     )
     gap = (mean_a + dirs_a @ coef[:p_a]) - (mean_b + dirs_b @ coef[p_a:])
-    complement = max(n_features - p_a - p_b, 1)
+    # g lives in the complement of both hulls' directions among the weighted coordinates.
+    complement = max(located - p_a - p_b, 1)
     return float(np.sum(weight * gap**2) / (sigma2 * complement))
