@@ -46,20 +46,22 @@ ax.figure.set_size_inches(7, 6)
 # The paper's Table 2: the second smallest angle is small only for an axis,
 # which shares a second direction (the hinge). The paper reports 1102-1521
 # for the elbows and knees against 4000-9700 elsewhere. Here the type is
-# decided by what sharing that direction costs in noise units (see the user
-# guide), since a thin limb makes the raw angle noisy.
+# decided by the two parts' stacked trajectories instead (see the user
+# guide): their 7th singular value over the noise's largest, about 1 or
+# below for an axis (which spans one dimension fewer), since a thin limb
+# makes the raw angle noisy.
 ax = plot_proximity(model, second=True)
 ax.set_xticks(range(10), labels, rotation=90)
 ax.set_yticks(range(10), labels)
 ax.figure.set_size_inches(7, 6)
 for a, b, link in sorted(model.chains_[0].edges(data=True), key=lambda e: e[2]["angle"]):
     print(f"{names[a]:>6} - {names[b]:<6} {link['type']:5s} angle {1e4 * link['angle']:6.0f}  "
-          f"second {1e4 * link['second_angle']:6.0f}  cost {link['axis_statistic']:8.1f}")
+          f"second {1e4 * link['second_angle']:6.0f}  s7/noise {link['axis_statistic']:6.2f}")
 
 # %%
-# Every link is found; one type may be wrong at this noise (a hip typed as
-# an axis, say): a ball joint of a thin limb shares a second direction that
-# only its thin side can refute, which 1 pixel of noise nearly hides
+# Every link is found and typed; the closest call is a hip, just above the
+# cutoff of 1.05: a ball joint of a thin limb has an extra direction that
+# only its thin side carries, which 1 pixel of noise nearly hides
 # (``benchmarks/link_type_bound.py`` measures how much noise typing can
 # survive at all).
 #

@@ -10,6 +10,7 @@ from sklearn.base import BaseEstimator
 from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
 from skchain.datasets import make_articulated
 from skchain.metrics import match_labels, segmentation_error
+from skchain.subspace import subspace_basis
 from skchain.utils._testing import GivenLabels
 
 
@@ -46,6 +47,38 @@ def test_noise_free_arm_exact_chain_and_link_types(seed):
     scene = make_articulated("arm", random_state=seed)
     model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
     assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_link_types_at_1px():
+    # Seed 0 at 1 px: the second principal angle's sharing cost (the earlier
+    # rule) typed a joint of this scene as an axis; the spectral test types
+    # all nine links right (18 of 20 scenes in benchmarks/chains.py).
+    scene = make_articulated("human", noise=1.0, random_state=0)
+    model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
+    assert _edges(model, scene) == _true_edges(scene)
+
+
+def test_axis_statistic_is_noise_for_an_axis_and_signal_for_a_joint():
+    from skchain.chain import axis_statistic
+
+    rng = np.random.default_rng(0)
+    shared = rng.normal(size=(2, 120))
+
+    def part(directions):
+        rows = rng.normal(size=(20, 4)) @ np.vstack([directions, rng.normal(size=(2, 120))])
+        return rows + 0.05 * rng.normal(size=rows.shape)
+
+    def statistic(a, b):
+        return axis_statistic(a, b, subspace_basis(a, 4), subspace_basis(b, 4))
+
+    a, axis_partner = part(shared), part(shared)
+    joint_partner = part(np.vstack([shared[:1], rng.normal(size=(1, 120))]))
+    assert 0.9 < statistic(a, axis_partner) < 1.05 < 10 < statistic(a, joint_partner)
+    # A ratio of singular values: the scene's scale does not enter.
+    assert statistic(1e3 * a, 1e3 * axis_partner) == pytest.approx(statistic(a, axis_partner))
+    # Too few rows for a seventh direction: nothing to test.
+    bases = subspace_basis(a, 4), subspace_basis(axis_partner, 4)
+    assert axis_statistic(a[:3], axis_partner[:3], *bases) == np.inf
 
 
 def test_low_noise_arm_chain():

@@ -43,6 +43,11 @@ _OUTLIER_RMS = 2.5
 # noise gives 1.
 _STILL_SNR = 1.5
 
+# Two linked parts that could share a third direction for less than this
+# many noise energies of one direction (sharing_cost) move alike. Measured
+# on the synthetic person: linked parts with distinct motions cost more.
+_ALIKE_COST = 20.0
+
 # Relative size of rounding errors in a residual, as a floor on thresholds.
 _ROUNDING = 1e-9
 
@@ -86,7 +91,8 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
        ``threshold`` (Algorithm 2 of [1]_ on the angle, or on the hull gap
        with ``threshold="auto"``);
     5. type every link (an **axis** shares two dimensions, a **joint** one)
-       by what sharing a second direction would cost the data
+       by whether the two parts' stacked trajectories keep the joint's
+       extra direction above the noise
        (:func:`~skchain.chain.axis_statistic`), and locate it by
        intersecting the two parts' trajectory spaces.
 
@@ -128,10 +134,13 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         different objects 35 or more, from 0.5 to 6.4 px of noise, where
         angles of unrelated parts (0.05-0.13 rad at 6.4 px) fall among
         the links' (0.03-0.07 rad).
-    axis_cutoff : float, default=20.0
-        A link is an axis when sharing a second direction costs its two
-        parts less than ``axis_cutoff`` times the noise energy of one
-        direction (see Notes and :func:`skchain.chain.axis_statistic`).
+    axis_cutoff : float, default=1.05
+        A link is an axis when the singular value of its two parts' stacked
+        trajectories that a joint would fill (the ``d_a + d_b - 1``-th) is
+        below ``axis_cutoff`` times the noise's largest singular value
+        (:func:`skchain.chain.axis_statistic`). Noise alone stayed below
+        1.03 on the synthetic person's axes (80 at each of 0.5, 1, 2 and
+        6.4 px, true parts); raise it to call more links axes.
     part_dim : int or "auto", default="auto"
         Dimension of each part's motion subspace: 4 for a rigid part under
         an affine camera, more for a non-rigid one. ``"auto"`` reads it from
@@ -240,7 +249,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         segmenter=None,
         outlier_rejector=None,
         threshold="auto",
-        axis_cutoff=20.0,
+        axis_cutoff=1.05,
         part_dim="auto",
         random_state=None,
         n_jobs=None,
@@ -323,12 +332,13 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         self.chains_ = grow_chains(self.graph_, self.threshold_, weight=self.split_on_)
         self._warn_degenerate_parts(centred, labels, own_residuals)
         index = {int(s): k for k, s in enumerate(self.segments_)}
+        weights = None if gaps.complete else gaps.weights  # observed entries
         for chain in self.chains_:
             for a, b, edge in chain.edges(data=True):
                 edge["axis_statistic"] = axis_statistic(
                     centred[labels == a], centred[labels == b],
                     self.subspaces_[index[a]], self.subspaces_[index[b]],
-                    (shares[index[a]], shares[index[b]]),
+                    None if weights is None else np.vstack([weights[labels == a], weights[labels == b]]),
                 )
                 edge["type"] = "axis" if edge["axis_statistic"] < self.axis_cutoff else "joint"
                 edge["position"], axis_points = link_position(
@@ -462,10 +472,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
 
         A part whose trajectories move less than ``_STILL_SNR`` times their
         noise barely moves: its subspace is mostly noise. Two linked parts
-        that could share a third direction at a cost below ``axis_cutoff``
-        (:func:`~skchain.chain._link_types.sharing_cost`, the axis test one
-        direction further) move alike: the same motion, or one part barely
-        moving relative to the other.
+        that could share a third direction at a cost below ``_ALIKE_COST``
+        (:func:`~skchain.chain._link_types.sharing_cost`) move alike: the
+        same motion, or one part barely moving relative to the other.
         """
         n_frames = centred.shape[1] // 2
         still = []
@@ -491,13 +500,14 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                 centred[labels == a], centred[labels == b],
                 self.subspaces_[index[a]], self.subspaces_[index[b]], 2,
                 (self.observed_shares_[index[a]], self.observed_shares_[index[b]]),
-            ) < self.axis_cutoff
+            ) < _ALIKE_COST
         ]
         if alike:
             warnings.warn(
                 f"Linked parts {alike} move alike within noise: their motion "
-                f"subspaces could share a third direction at a cost below "
-                f"axis_cutoff (a joint shares one, an axis two). The same motion, "
+                f"subspaces could share a third direction for less than "
+                f"{_ALIKE_COST:g} times the noise energy of one direction (a joint "
+                f"shares one, an axis two). The same motion, "
                 f"a part barely moving relative to the other, or noise too high "
                 f"for their thin directions; they may be one part, and their link "
                 f"types and positions are unreliable.",

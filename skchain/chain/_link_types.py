@@ -1,55 +1,151 @@
-"""Joint or axis: does a second shared direction fit the data within noise?"""
+"""Joint or axis: does the two parts' stacked motion keep a direction above the noise?"""
 
 import numpy as np
+
+from ..missing import fit_observed_subspace
+from ..missing._parts import observed_residuals
+
+# Draws of the gappy test's noise reference (see axis_statistic).
+_NULL_DRAWS = 3
 
 # Relative floor on the noise variance, so that noise-free data (residuals at
 # rounding level) still give a finite, tiny statistic for a true axis.
 _NOISE_FLOOR = 1e-10
 
 
-def axis_statistic(rows_a, rows_b, basis_a, basis_b, observed_shares=(1.0, 1.0)):
-    """Cost of making two linked parts share a second direction, in noise units.
+def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
+    """The singular value that tells a joint from an axis, in units of the noise's largest.
 
-    Two parts linked by a joint share one direction of their motion
-    subspaces; linked by an axis, two. The second principal angle
-    ``theta_2`` alone cannot tell them apart under noise: a hinge's second
-    shared direction is the image of the hinge axis, along which a limb is
-    usually thin, so noise tilts it by a large angle. What matters is what
-    the tilt costs. Replacing the two second principal vectors by their
-    bisector moves each part's fit by ``sin(theta_2 / 2)``, so the energy
-    lost is ``(E_a + E_b) * sin(theta_2 / 2)**2``, ``E`` the energy of each
-    part's trajectories along its principal vector. Measured in units of
-    the noise energy of one direction, ``sigma**2 * (n_features - d)`` with
-    ``sigma**2`` the residual variance of the two parts' own fits, the
-    statistic is small for an axis (the tilt is noise) and large for a
-    joint. It is a ratio of energies: independent of the scene's scale.
+    Two parts of motion dimensions ``d_a`` and ``d_b`` linked by a joint
+    share one direction, so their trajectories stacked span
+    ``d_a + d_b - 1`` dimensions; linked by an axis they share two and span
+    one fewer. Without noise, the stacked rows' ``(d_a + d_b - 1)``-th
+    singular value ``s`` is zero for an axis and the strength of the
+    joint's extra direction otherwise. With noise, an axis leaves only the
+    noise there, and the largest singular value of an ``n x D`` Gaussian
+    noise matrix sits at the bulk edge ``sigma * (sqrt(n) + sqrt(D))``
+    (Marchenko-Pastur), with fluctuations of a few percent (Tracy-Widom).
+    The statistic is ``s`` over that edge, with ``n`` and ``D`` less the
+    ``d_a + d_b - 2`` directions of the axis model and ``sigma**2`` the
+    residual variance of the two parts' own fits. About 1 or below for an
+    axis, above for a joint whose extra direction the noise has not
+    buried: a ratio of singular values, independent of the scene's scale.
+
+    With gaps (``weights``), each part's fill follows its own fitted
+    subspace, and where the two disagree the fills add a direction to the
+    stacked rows that is not the joint's; so the energy of the extra
+    direction is measured on the observed entries alone (the residual of
+    the best rank ``d_a + d_b - 2`` fit less that of the best rank
+    ``d_a + d_b - 1`` fit, by alternating least squares), and the noise's
+    share of it by the same measurement on the axis model's fit plus
+    Gaussian noise of variance ``sigma**2`` on the same entries (mean of
+    :data:`_NULL_DRAWS` draws from a fixed seed).
+
+    No spectral test sees a direction below the BBP threshold
+    ``sigma * (n * D) ** 0.25`` (``benchmarks/link_type_bound.py``). On the
+    synthetic person with the true parts, scenes typed in full (of 20):
+    19, 18 and 10 at 0.5, 1 and 2 px; 16 and 13 at 0.5 and 1 px with 30% of
+    the entries lost. The second principal angle's sharing cost (this
+    function's earlier definition) typed 17, 16 and 7; 7 and 6.
 
     Parameters
     ----------
     rows_a, rows_b : ndarray of shape (n_a, n_features), (n_b, n_features)
-        The two parts' trajectories, in the coordinates of the bases.
+        The two parts' trajectories, in the coordinates of the bases; with
+        ``weights``, complete (gaps filled in).
     basis_a, basis_b : ndarray of shape (n_features, d_a), (n_features, d_b)
         Orthonormal bases of their motion subspaces.
-    observed_shares : pair of float, default=(1.0, 1.0)
-        Fraction of each part's entries that were observed rather than
-        filled in (:mod:`skchain.missing`): filled entries lie on the fit,
-        so only observed ones count as degrees of freedom of the noise.
+    weights : ndarray of shape (n_a + n_b, n_features), default=None
+        1 where the stacked rows ``[rows_a; rows_b]`` were observed, 0
+        where filled in; None when nothing was filled.
 
     Returns
     -------
     statistic : float
-        ``inf`` when a subspace has a single dimension (no second angle).
+        ``inf`` when the stacked rows have no ``(d_a + d_b - 1)``-th
+        direction to test (too few rows or frames).
+
+    Examples
+    --------
+    >>> from skchain.chain import axis_statistic, center_image
+    >>> from skchain.datasets import make_articulated
+    >>> from skchain.subspace import subspace_basis
+    >>> scene = make_articulated("human", noise=0.5, random_state=0)
+    >>> X, _ = center_image(scene.X)
+    >>> def statistic(a, b):
+    ...     rows = [X[scene.labels == k] for k in (a, b)]
+    ...     return axis_statistic(*rows, *(subspace_basis(r, 4) for r in rows))
+    >>> scene.chains[0].edges[0, 1]["type"], scene.chains[0].edges[2, 3]["type"]
+    ('joint', 'axis')
+    >>> bool(statistic(2, 3) < 1.05 < statistic(0, 1))
+    True
     """
-    return sharing_cost(rows_a, rows_b, basis_a, basis_b, 1, observed_shares)
+    k = basis_a.shape[1] + basis_b.shape[1] - 2  # the stacked rows' rank under an axis
+    stacked = np.vstack([rows_a, rows_b])
+    n_rows, n_features = stacked.shape
+    if min(n_rows, n_features) <= k:
+        return np.inf
+    split = len(rows_a)
+    parts = (
+        (rows_a, basis_a, None if weights is None else weights[:split]),
+        (rows_b, basis_b, None if weights is None else weights[split:]),
+    )
+    residual = sum(_residual_energy(rows, basis, w) for rows, basis, w in parts)
+    # Degrees of freedom of the parts' residuals; filled entries are not data.
+    free = sum(
+        max(rows.shape[0] - basis.shape[1], 1) * (n_features - basis.shape[1])
+        - (0 if w is None else float(np.sum(w == 0)))
+        for rows, basis, w in parts
+    )
+    mean_square = float(np.sum(stacked**2)) / stacked.size
+    sigma2 = max(residual / max(free, 1), _NOISE_FLOOR * mean_square)
+    if weights is None:
+        energy = float(np.linalg.svd(stacked, compute_uv=False)[k] ** 2)
+        noise = sigma2 * (np.sqrt(n_rows - k) + np.sqrt(n_features - k)) ** 2
+    else:
+        energy = _extra_energy(stacked, weights, k)
+        noise = _null_energy(stacked, weights, k, sigma2)
+    return float(np.sqrt(max(energy, 0.0) / max(noise, np.finfo(float).tiny)))
+
+
+def _residual_energy(rows, basis, weights=None):
+    """Squared residual of ``rows`` to ``basis``: every entry, or the observed ones."""
+    if weights is None:
+        return float(np.sum((rows - (rows @ basis) @ basis.T) ** 2))
+    rms = observed_residuals(rows, weights, [basis])[:, 0]
+    return float(np.sum(rms**2 * np.maximum(weights.sum(axis=1) - basis.shape[1], 1)))
+
+
+def _extra_energy(rows, weights, k):
+    """Observed energy of the (k+1)-th direction: the rank-k fit's residual less the rank-(k+1)'s."""
+    return _residual_energy(rows, fit_observed_subspace(rows, weights, rows, k)[0], weights) - (
+        _residual_energy(rows, fit_observed_subspace(rows, weights, rows, k + 1)[0], weights)
+    )
+
+
+def _null_energy(rows, weights, k, sigma2):
+    """:func:`_extra_energy` of the rank-k model plus noise of variance ``sigma2`` where observed."""
+    basis, completed = fit_observed_subspace(rows, weights, rows, k)
+    model = (completed @ basis) @ basis.T
+    rng = np.random.default_rng(0)
+    draws = [
+        _extra_energy(model + np.sqrt(sigma2) * rng.normal(size=model.shape) * weights, weights, k)
+        for _ in range(_NULL_DRAWS)
+    ]
+    return float(np.mean(draws))
 
 
 def sharing_cost(rows_a, rows_b, basis_a, basis_b, index, observed_shares=(1.0, 1.0)):
     """What sharing their ``index``-th principal direction costs two parts, in noise units.
 
-    :func:`axis_statistic` is ``index=1`` (the second direction, shared by
-    an axis); ``index=2`` asks whether the parts share a third one, as two
-    parts with the same motion do and linked parts do not. See
-    :func:`axis_statistic` for the formula.
+    Asks whether the parts could share their ``index``-th principal
+    direction: ``index=2``, a third one, as two parts with the same motion
+    do and linked parts do not. Replacing the two ``index``-th principal
+    vectors by their bisector moves each part's fit by ``sin(theta / 2)``,
+    so the energy lost is ``(E_a + E_b) * sin(theta / 2)**2``, ``E`` the
+    energy of each part's trajectories along its principal vector, measured
+    in units of the noise energy of one direction, ``sigma**2 * (n_features
+    - d)``, with ``sigma**2`` the residual variance of the two parts' fits.
 
     Returns
     -------
