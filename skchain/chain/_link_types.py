@@ -39,7 +39,7 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
     ``d_a + d_b - 1`` fit, by alternating least squares), and the noise's
     share of it by the same measurement on the axis model's fit plus
     Gaussian noise of variance ``sigma**2`` on the same entries (mean of
-    :data:`_NULL_DRAWS` draws from a fixed seed).
+    ``_NULL_DRAWS`` draws from a fixed seed).
 
     No spectral test sees a direction below the BBP threshold
     ``sigma * (n * D) ** 0.25`` (``benchmarks/link_type_bound.py``). On the
