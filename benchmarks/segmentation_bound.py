@@ -1,0 +1,116 @@
+"""Does the segmenter fail for want of a criterion or of a search?
+
+Every segmenter here, like the paper's, ends by minimising the residual of
+the trajectories to one low-dimensional motion subspace per part. If a
+wrong labelling fitted the data *better* than the true one, no search
+could return the truth; if the truth fits better and the segmenter still
+misses it, its search (spectral initialisation, then k-subspaces) is what
+fails. This script tells the two apart over ``--seeds`` scenes of the
+synthetic person at 1 px and at 6.4 px (1% of the image extent): complete,
+with 30% of the entries lost in track-loss patterns, and two persons in
+one scene. For each scene family it prints:
+
+- ``exact``: scenes whose chain :class:`~skchain.KinematicChainEstimator`
+  gets exactly right, and ``exact|truth``: the same with the true
+  segmentation given (the chain stage alone);
+- ``found<truth``: scenes where the segmenter's labelling has a smaller
+  total residual than the true labelling, on the same rows (the rows the
+  segmenter clustered, gaps filled as it filled them), in-sample and
+  leave-one-out (each row's residual to its part's subspace fitted
+  without it);
+- ``walk``: the share of rows that k-subspaces started *from the true
+  labelling* moves to another part (0 when the truth is a fixed point).
+
+    python benchmarks/segmentation_bound.py --seeds 20
+"""
+
+import argparse
+import time
+import warnings
+
+import numpy as np
+
+from skchain import KinematicChainEstimator
+from skchain.cluster import ArticulatedMotionClustering
+from skchain.cluster._articulated import k_subspaces
+from skchain.datasets import make_articulated
+from skchain.metrics import chain_scores
+from skchain.missing import read_gaps
+from skchain.utils._testing import GivenLabels
+
+DIM = 4  # rigid parts under an affine camera
+
+FAMILIES = (
+    ("person, complete", dict(preset="human")),
+    ("person, 30% tracks lost", dict(preset="human", missing_fraction=0.3)),
+    ("two persons, complete", dict(preset="human", n_objects=2)),
+)
+NOISES = (1.0, 6.4)
+
+
+def residuals(rows, labels, leave_one_out=False):
+    """Total squared residual of the rows to their parts' DIM-dimensional subspaces."""
+    total = 0.0
+    for part in np.unique(labels):
+        members = rows[labels == part]
+        if len(members) <= DIM:
+            continue
+        if not leave_one_out:
+            total += float(np.sum(np.linalg.svd(members, compute_uv=False)[DIM:] ** 2))
+            continue
+        for i in range(len(members)):
+            basis = np.linalg.svd(np.delete(members, i, axis=0), full_matrices=False)[2][:DIM].T
+            total += float(np.sum((members[i] - basis @ (basis.T @ members[i])) ** 2))
+    return total
+
+
+def exact(scene, model):
+    scores = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)
+    return scores["exact"] == 1.0
+
+
+def scene_figures(scene):
+    n_parts = len(scene.part_names)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        found_chain = exact(scene, KinematicChainEstimator(n_parts, random_state=0).fit(scene.X))
+        truth_chain = exact(scene, KinematicChainEstimator(
+            segmenter=GivenLabels(scene.labels), random_state=0).fit(scene.X))
+        segmenter = ArticulatedMotionClustering(n_parts, random_state=0).fit(scene.X)
+    gaps = read_gaps(scene.X)
+    clustered = segmenter.labels_ >= 0
+    rows = gaps.filled[clustered]
+    found, truth = segmenter.labels_[clustered], scene.labels[clustered]
+    from_truth, _ = k_subspaces(rows, truth, n_parts, DIM)
+    return (
+        found_chain, truth_chain,
+        residuals(rows, found) < residuals(rows, truth),
+        residuals(rows, found, True) < residuals(rows, truth, True),
+        float(np.mean(from_truth != truth)),
+    )
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=20)
+    args = parser.parse_args()
+    n = args.seeds
+    print(f"synthetic person, {n} seeds; counts are scenes out of {n}")
+    print(f"  {'scenes':<25} {'noise':>6}  {'exact':>5}  {'exact|truth':>11}  "
+          f"{'found<truth':>11}  {'(LOO)':>5}  {'walk':>6}  {'time':>6}")
+    for name, params in FAMILIES:
+        for noise in NOISES:
+            start = time.perf_counter()
+            rows = np.array([
+                scene_figures(make_articulated(noise=noise, random_state=seed, **params))
+                for seed in range(n)
+            ])
+            seconds = time.perf_counter() - start
+            print(f"  {name:<25} {noise:4.1f}px  {int(rows[:, 0].sum()):5d}  "
+                  f"{int(rows[:, 1].sum()):11d}  {int(rows[:, 2].sum()):11d}  "
+                  f"{int(rows[:, 3].sum()):5d}  {100 * rows[:, 4].mean():5.1f}%  {seconds:5.0f}s",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
