@@ -5,8 +5,11 @@ import numpy as np
 from ..missing import fit_observed_subspace
 from ..missing._parts import observed_residuals
 
-# Draws of the gappy test's noise reference (see axis_statistic).
+# Draws of the gappy test's noise reference (see axis_statistic), and the
+# alternations of each of its fits (person, 1 px, 30% lost, 20 seeds: 10
+# rounds typed 14 scenes in full against 13 with 30, at a third of the cost).
 _NULL_DRAWS = 3
+_FIT_ROUNDS = 10
 
 # Relative floor on the noise variance, so that noise-free data (residuals at
 # rounding level) still give a finite, tiny statistic for a true axis.
@@ -44,7 +47,7 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
     No spectral test sees a direction below the BBP threshold
     ``sigma * (n * D) ** 0.25`` (``benchmarks/link_type_bound.py``). On the
     synthetic person with the true parts, scenes typed in full (of 20):
-    19, 18 and 10 at 0.5, 1 and 2 px; 16 and 13 at 0.5 and 1 px with 30% of
+    19, 18 and 10 at 0.5, 1 and 2 px; 15 and 14 at 0.5 and 1 px with 30% of
     the entries lost. The second principal angle's sharing cost (this
     function's earlier definition) typed 17, 16 and 7; 7 and 6.
 
@@ -118,14 +121,16 @@ def _residual_energy(rows, basis, weights=None):
 
 def _extra_energy(rows, weights, k):
     """Observed energy of the (k+1)-th direction: the rank-k fit's residual less the rank-(k+1)'s."""
-    return _residual_energy(rows, fit_observed_subspace(rows, weights, rows, k)[0], weights) - (
-        _residual_energy(rows, fit_observed_subspace(rows, weights, rows, k + 1)[0], weights)
-    )
+    def residual(dim):
+        basis = fit_observed_subspace(rows, weights, rows, dim, n_iter=_FIT_ROUNDS)[0]
+        return _residual_energy(rows, basis, weights)
+
+    return residual(k) - residual(k + 1)
 
 
 def _null_energy(rows, weights, k, sigma2):
     """:func:`_extra_energy` of the rank-k model plus noise of variance ``sigma2`` where observed."""
-    basis, completed = fit_observed_subspace(rows, weights, rows, k)
+    basis, completed = fit_observed_subspace(rows, weights, rows, k, n_iter=_FIT_ROUNDS)
     model = (completed @ basis) @ basis.T
     rng = np.random.default_rng(0)
     draws = [
