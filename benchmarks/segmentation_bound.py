@@ -32,7 +32,7 @@ import numpy as np
 
 from skchain import KinematicChainEstimator
 from skchain.cluster import ArticulatedMotionClustering
-from skchain.cluster._articulated import k_subspaces
+from skchain.cluster._articulated import _leave_one_out_residuals, k_subspaces, total_residual
 from skchain.datasets import make_articulated
 from skchain.metrics import chain_scores
 from skchain.missing import read_gaps
@@ -50,18 +50,13 @@ NOISES = (1.0, 6.4)
 
 def residuals(rows, labels, leave_one_out=False):
     """Total squared residual of the rows to their parts' DIM-dimensional subspaces."""
-    total = 0.0
-    for part in np.unique(labels):
-        members = rows[labels == part]
-        if len(members) <= DIM:
-            continue
-        if not leave_one_out:
-            total += float(np.sum(np.linalg.svd(members, compute_uv=False)[DIM:] ** 2))
-            continue
-        for i in range(len(members)):
-            basis = np.linalg.svd(np.delete(members, i, axis=0), full_matrices=False)[2][:DIM].T
-            total += float(np.sum((members[i] - basis @ (basis.T @ members[i])) ** 2))
-    return total
+    if not leave_one_out:
+        return total_residual(rows, labels, int(labels.max()) + 1, DIM)
+    return sum(
+        float(np.sum(_leave_one_out_residuals(rows[labels == part], DIM) ** 2))
+        for part in np.unique(labels)
+        if np.count_nonzero(labels == part) > DIM
+    )
 
 
 def exact(scene, model):

@@ -79,6 +79,10 @@ def test_axis_statistic_is_noise_for_an_axis_and_signal_for_a_joint():
     # Too few rows for a seventh direction: nothing to test.
     bases = subspace_basis(a, 4), subspace_basis(axis_partner, 4)
     assert axis_statistic(a[:3], axis_partner[:3], *bases) == np.inf
+    with pytest.raises(ValueError, match="same frames"):
+        axis_statistic(a, axis_partner[:, :100], *bases)
+    with pytest.raises(ValueError, match="weights must mark the stacked rows"):
+        axis_statistic(a, axis_partner, *bases, np.ones((5, 120)))
 
 
 def test_low_noise_arm_chain():

@@ -335,10 +335,10 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         weights = None if gaps.complete else gaps.weights  # observed entries
         for chain in self.chains_:
             for a, b, edge in chain.edges(data=True):
+                pair = None if weights is None else np.vstack([weights[labels == a], weights[labels == b]])
                 edge["axis_statistic"] = axis_statistic(
                     centred[labels == a], centred[labels == b],
-                    self.subspaces_[index[a]], self.subspaces_[index[b]],
-                    None if weights is None else np.vstack([weights[labels == a], weights[labels == b]]),
+                    self.subspaces_[index[a]], self.subspaces_[index[b]], pair,
                 )
                 edge["type"] = "axis" if edge["axis_statistic"] < self.axis_cutoff else "joint"
                 edge["position"], axis_points = link_position(

@@ -68,6 +68,12 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
         ``inf`` when the stacked rows have no ``(d_a + d_b - 1)``-th
         direction to test (too few rows or frames).
 
+    Raises
+    ------
+    ValueError
+        If the rows and bases are over different numbers of columns, or
+        ``weights`` is not the stacked rows' shape.
+
     Examples
     --------
     >>> from skchain.chain import axis_statistic, center_image
@@ -83,6 +89,18 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
     >>> bool(statistic(2, 3) < 1.05 < statistic(0, 1))
     True
     """
+    n_features = rows_a.shape[1]
+    if not (rows_b.shape[1] == basis_a.shape[0] == basis_b.shape[0] == n_features):
+        raise ValueError(
+            f"rows_a, rows_b, basis_a and basis_b must describe the same frames: got "
+            f"{rows_a.shape[1]} and {rows_b.shape[1]} columns of rows, {basis_a.shape[0]} and "
+            f"{basis_b.shape[0]} rows of bases."
+        )
+    if weights is not None and np.shape(weights) != (len(rows_a) + len(rows_b), n_features):
+        raise ValueError(
+            f"weights must mark the stacked rows [rows_a; rows_b], shape "
+            f"{(len(rows_a) + len(rows_b), n_features)}, got {np.shape(weights)}."
+        )
     k = basis_a.shape[1] + basis_b.shape[1] - 2  # the stacked rows' rank under an axis
     stacked = np.vstack([rows_a, rows_b])
     n_rows, n_features = stacked.shape
@@ -106,8 +124,9 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
         energy = float(np.linalg.svd(stacked, compute_uv=False)[k] ** 2)
         noise = sigma2 * (np.sqrt(n_rows - k) + np.sqrt(n_features - k)) ** 2
     else:
-        energy = _extra_energy(stacked, weights, k)
-        noise = _null_energy(stacked, weights, k, sigma2)
+        residual_k, basis, completed = _observed_fit(stacked, weights, k)
+        energy = residual_k - _observed_fit(stacked, weights, k + 1)[0]
+        noise = _null_energy((completed @ basis) @ basis.T, weights, k, sigma2)
     return float(np.sqrt(max(energy, 0.0) / max(noise, np.finfo(float).tiny)))
 
 
@@ -119,24 +138,24 @@ def _residual_energy(rows, basis, weights=None):
     return float(np.sum(rms**2 * np.maximum(weights.sum(axis=1) - basis.shape[1], 1)))
 
 
-def _extra_energy(rows, weights, k):
-    """Observed energy of the (k+1)-th direction: the rank-k fit's residual less the rank-(k+1)'s."""
-    def residual(dim):
-        basis = fit_observed_subspace(rows, weights, rows, dim, n_iter=_FIT_ROUNDS)[0]
-        return _residual_energy(rows, basis, weights)
-
-    return residual(k) - residual(k + 1)
+def _observed_fit(rows, weights, dim):
+    """Observed residual energy of the best ``dim``-dimensional fit, its basis and completion."""
+    basis, completed = fit_observed_subspace(rows, weights, rows, dim, n_iter=_FIT_ROUNDS)
+    return _residual_energy(rows, basis, weights), basis, completed
 
 
-def _null_energy(rows, weights, k, sigma2):
-    """:func:`_extra_energy` of the rank-k model plus noise of variance ``sigma2`` where observed."""
-    basis, completed = fit_observed_subspace(rows, weights, rows, k, n_iter=_FIT_ROUNDS)
-    model = (completed @ basis) @ basis.T
+def _null_energy(model, weights, k, sigma2):
+    """The (k+1)-th direction's observed energy when the rank-k ``model`` is the truth.
+
+    The rank-k fit's residual less the rank-(k+1) fit's, on ``model`` plus
+    Gaussian noise of variance ``sigma2`` where observed; the mean over
+    ``_NULL_DRAWS`` draws from a fixed seed.
+    """
     rng = np.random.default_rng(0)
-    draws = [
-        _extra_energy(model + np.sqrt(sigma2) * rng.normal(size=model.shape) * weights, weights, k)
-        for _ in range(_NULL_DRAWS)
-    ]
+    draws = []
+    for _ in range(_NULL_DRAWS):
+        noisy = model + np.sqrt(sigma2) * rng.normal(size=model.shape) * weights
+        draws.append(_observed_fit(noisy, weights, k)[0] - _observed_fit(noisy, weights, k + 1)[0])
     return float(np.mean(draws))
 
 
