@@ -9,7 +9,7 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from ..cluster import ArticulatedMotionClustering
-from ..missing import fit_observed_subspace, read_gaps
+from ..missing import fit_observed_subspace, observed_frames, read_gaps
 from ..missing._distances import gappy_distances
 from ..missing._parts import observed_dimension, observed_residuals
 from ..outliers import SubspaceRANSAC
@@ -27,7 +27,7 @@ from ._link_types import axis_statistic, sharing_cost
 from ._links import link_position
 from ._proximity import center_image, motion_subspaces, proximity_matrices
 from ._hull_gap import hull_gap_matrix
-from ._trees import grow_chains, proximity_graph, split_rule
+from ._trees import grow_chains, proximity_graph, split_rule, tree_tightness
 
 
 # Largest dimension part_dim="auto" gives a part (a non-rigid part of K key
@@ -150,6 +150,15 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         the outlier rejector, so that the meta-estimator and the Pipeline
         (which has no rejector inside the chain step) agree; an int
         overrides both.
+    fill_neighbors : int or sequence of int, default=(16, 12, 24)
+        Only for trajectories with gaps (``NaN``): image neighbours whose
+        local model gives the first fill of a gap
+        (:func:`~skchain.missing.complete_locally`), which the segmentation
+        runs on. With several values the estimator fits once per value and
+        keeps the fit whose parts meet most closely along their tree (the
+        smallest mean hull gap along the minimum spanning tree, each capped
+        at 30), so a fit with gaps costs one fit per value; an int (16 is
+        the best single value measured) fits once. Ignored without gaps.
     random_state : int, RandomState instance or None, default=None
         Passed to the default segmenter and outlier rejector.
     n_jobs : int, default=None
@@ -197,19 +206,29 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         The image point moved to the origin before the chain stage.
     segmenter_, outlier_rejector_ : estimator or None
         The fitted steps (None when precomputed or passthrough).
+    fill_neighbors_ : int or None
+        The ``fill_neighbors`` value of the fit kept; None without gaps.
     n_features_in_ : int
 
     Notes
     -----
-    **Joint or axis.** An axis shares a second direction between the two
-    parts' subspaces, so their second principal angle is small, but only
-    as small as noise allows: the shared direction of a hinge is the image
-    of the hinge axis, along which a limb is often thin, and noise tilts it
-    a lot. The rule therefore weighs the second angle by the data: the
-    energy the two parts lose when forced to share their second principal
-    direction, in units of the noise energy of one direction (estimated
-    from the parts' own residuals). An energy ratio, it depends on neither
-    the scene's scale nor the noise level.
+    **Joint or axis.** A joint's two parts span ``d_a + d_b - 1``
+    dimensions together, an axis's one fewer, so the test is the stacked
+    trajectories' ``(d_a + d_b - 1)``-th singular value against the
+    largest the noise alone would give (the Marchenko-Pastur bulk edge,
+    the noise level read from the parts' own residuals); with gaps, the
+    same direction's energy on the observed entries against a simulated
+    axis with the same gaps (:func:`~skchain.chain.axis_statistic`). The
+    direction that tells them apart runs along the limb's thickness, so
+    at high noise every link looks like an axis: on the synthetic person
+    all links are typed right in 19, 18 and 10 of 20 scenes at 0.5, 1 and
+    2 px, and in none at 6.4 px.
+
+    **Gaps.** With ``NaN`` in ``X``, gaps are filled from image
+    neighbours for the segmentation, then each part's subspace is fitted
+    to its observed entries only and refills them, the segmentation is
+    redone, and the chain stage counts only observed entries as data; see
+    the :ref:`User Guide <missing-data>`.
 
     **Centring.** The chain is computed in image coordinates whose origin
     is the centroid of all tracks; see :func:`skchain.chain.center_image`.
@@ -238,6 +257,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         "threshold": [Interval(Real, 0, None, closed="neither"), StrOptions({"auto"})],
         "axis_cutoff": [Interval(Real, 0, None, closed="neither")],
         "part_dim": [Interval(Integral, 1, None, closed="left"), StrOptions({"auto"})],
+        "fill_neighbors": [Interval(Integral, 1, None, closed="left"), "array-like"],
         "random_state": ["random_state"],
         "n_jobs": [Integral, None],
     }
@@ -251,6 +271,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         threshold="auto",
         axis_cutoff=1.05,
         part_dim="auto",
+        fill_neighbors=(16, 12, 24),
         random_state=None,
         n_jobs=None,
     ):
@@ -260,6 +281,7 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         self.threshold = threshold
         self.axis_cutoff = axis_cutoff
         self.part_dim = part_dim
+        self.fill_neighbors = fill_neighbors
         self.random_state = random_state
         self.n_jobs = n_jobs
 
@@ -280,7 +302,52 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         -------
         self : object
         """
-        X, gaps, labels = self._segment(X)
+        X, column = self._validate_trajectories(X)
+        fills = self._fill_candidates()
+        if observed_frames(X).all():
+            self._fit_gaps(X, read_gaps(X), column)
+            self.fill_neighbors_ = None
+            return self
+        if len(fills) == 1:
+            self._fit_gaps(X, read_gaps(X, n_neighbors=fills[0]), column)
+            self.fill_neighbors_ = fills[0]
+            return self
+        # With gaps, the first fill steers the segmentation, and at high
+        # noise small changes of it change which tracks near a link go
+        # where. One fit per fill; the one whose parts meet most closely
+        # along their tree wins (on the synthetic person at 6.4 px with 30%
+        # of the entries lost, 20 seeds: exact chains 17 with 16 neighbours
+        # alone, 19 keeping the best of 16, 12 and 24). Each fit's warnings
+        # are held back and only the winner's are shown.
+        best = None
+        for n_neighbors in fills:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                self._fit_gaps(X, read_gaps(X, n_neighbors=n_neighbors), column)
+            cost = tree_tightness(self.graph_)
+            if best is None or cost < best[0]:
+                fitted = {k: v for k, v in vars(self).items() if k.endswith("_") and not k.startswith("_")}
+                best = (cost, n_neighbors, fitted, caught)
+        _, self.fill_neighbors_, fitted, caught = best
+        vars(self).update(fitted)
+        for record in caught:
+            warnings.warn_explicit(record.message, record.category, record.filename, record.lineno)
+        return self
+
+    def _fill_candidates(self):
+        """``fill_neighbors`` as a tuple of ints, checked."""
+        fills = self.fill_neighbors
+        fills = (fills,) if isinstance(fills, Integral) else tuple(np.ravel(fills).tolist())
+        if not fills or not all(isinstance(k, Integral) and k >= 1 for k in fills):
+            raise ValueError(
+                f"fill_neighbors must be a positive int or a non-empty sequence of them, "
+                f"got {self.fill_neighbors!r}."
+            )
+        return tuple(int(k) for k in fills)
+
+    def _fit_gaps(self, X, gaps, column):
+        """The whole fit for one fill of the gaps (``gaps``, :func:`read_gaps`)."""
+        labels = self._segment(gaps, column)
         self.outlier_rejector_ = self._make_outlier_rejector()
         labels = self._reject(gaps.filled, gaps.kept, labels)
         centred, self.image_origin_ = center_image(gaps.filled)
@@ -349,31 +416,33 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
                     edge["axis_points"] = axis_points
         return self
 
-    def _segment(self, X):
-        """Validated trajectories, their gaps and the segmenter's labels (or the column's).
-
-        Trajectories observed in too few frames get label -1 and are not
-        shown to the segmenter; the others are shown with their gaps filled
-        (:func:`~skchain.missing.read_gaps`).
-        """
+    def _validate_trajectories(self, X):
+        """Validated trajectories and, with ``segmenter="precomputed"``, the segment column."""
         if self.segmenter == "precomputed":
-            self.segmenter_ = None
             X = validate_data(
                 self, X, dtype=[np.float64, np.float32], ensure_min_samples=2,
                 ensure_all_finite="allow-nan",
             )
-            X, labels = split_segment_column(X.astype(np.float64, copy=False))
+            X, column = split_segment_column(X.astype(np.float64, copy=False))
             check_even_columns(
                 X, what="X without its segment column (the last one)",
                 hint=" Did a SubspaceRANSAC step read y rather than the segment "
                 "column? Set its segments='column'.",
             )
-            gaps = read_gaps(X)
-            warn_degenerate_trajectories(gaps.filled[gaps.kept])
-            return X, gaps, np.where(gaps.kept, labels, OUTLIER)
-        X = validate_trajectories(self, X, allow_nan=True)
-        gaps = read_gaps(X)
+            return X, column
+        return validate_trajectories(self, X, allow_nan=True), None
+
+    def _segment(self, gaps, column):
+        """The segmenter's labels (or the column's), -1 for tracks observed too briefly.
+
+        Trajectories observed in too few frames are not shown to the
+        segmenter; the others are shown with their gaps filled
+        (:func:`~skchain.missing.read_gaps`).
+        """
         warn_degenerate_trajectories(gaps.filled[gaps.kept])
+        if self.segmenter == "precomputed":
+            self.segmenter_ = None
+            return np.where(gaps.kept, column, OUTLIER)
         if self.segmenter is None:
             if self.n_clusters is None:
                 raise ValueError(
@@ -385,9 +454,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             )
         else:
             self.segmenter_ = clone(self.segmenter)
-        labels = np.full(len(X), OUTLIER)
+        labels = np.full(len(gaps.kept), OUTLIER)
         labels[gaps.kept] = self.segmenter_.fit(gaps.filled[gaps.kept]).labels_
-        return X, gaps, labels
+        return labels
 
     def _reject(self, X, kept, labels):
         """Labels after the outlier rejector, fitted to the kept (long enough) rows."""

@@ -1,6 +1,7 @@
 """From a proximity graph to kinematic chains: spanning trees and link types."""
 
 import networkx as nx
+import numpy as np
 
 # With threshold="auto", parts whose affine hulls lie farther apart than
 # this (hull_gap, in noise units) are not linked. Measured on the synthetic
@@ -51,3 +52,18 @@ def grow_chains(graph, threshold, weight="angle"):
     tree.remove_edges_from([(u, v) for u, v, w in tree.edges(data=weight) if w >= threshold])
     chains = [tree.subgraph(c).copy() for c in nx.connected_components(tree)]
     return sorted(chains, key=lambda c: (-c.number_of_nodes(), min(c.nodes)))
+
+
+def tree_tightness(graph):
+    """Mean hull gap along the minimum spanning tree of ``graph``, each capped at the cut.
+
+    How closely the parts meet where a kinematic tree links them: linked
+    parts share a point, so a segmentation into the true parts gives small
+    gaps along its tree, and one that moves tracks across a link stretches
+    or misplaces some. Capping at :data:`HULL_GAP_CUTOFF` makes every link
+    that the tree would cut (separate objects, or a part never seen with
+    its neighbours) cost the same, whatever its size. 0 without edges.
+    """
+    tree = nx.minimum_spanning_tree(graph, weight="hull_gap")
+    gaps = [min(gap, HULL_GAP_CUTOFF) for *_, gap in tree.edges(data="hull_gap")]
+    return float(np.mean(gaps)) if gaps else 0.0

@@ -49,13 +49,16 @@ class GappyTrajectories:
         return float(self.observed[rows].mean())
 
 
-def read_gaps(X):
+def read_gaps(X, *, n_neighbors=16):
     """Observed frames, the trajectories long enough to fit, and a first fill.
 
     Parameters
     ----------
     X : ndarray of shape (n_trajectories, 2 * n_frames)
         Validated with NaN allowed; ``NaN`` where a point was not observed.
+    n_neighbors : int, default=16
+        Image neighbours whose local model fills a gap
+        (:func:`complete_locally`).
 
     Returns
     -------
@@ -81,7 +84,7 @@ def read_gaps(X):
         return GappyTrajectories(observed, np.ones(len(X), dtype=bool), X)
     kept = drop_short_tracks(observed)
     filled = np.empty_like(X)
-    filled[kept] = complete_locally(X[kept], observed[kept])
+    filled[kept] = complete_locally(X[kept], observed[kept], n_neighbors=n_neighbors)
     # Too short to fit (labelled -1): each held at the mean of what was seen of
     # it, or of everything if nothing was.
     short = ~kept
