@@ -9,9 +9,11 @@ whose chain is exactly right (the edge set, after matching parts):
 - outlier trajectories (random walks) from 0 to 30% of the tracks, at 1 px;
 - missing entries (tracks lost and found) from 0 to 50%, at 1 px.
 
-With ``--plot FILE`` (matplotlib) it also draws the curves.
+With ``--plot FILE`` (matplotlib) it also draws the curves; ``--sweeps``
+runs only some of them (without the plot).
 
     python benchmarks/robustness.py --seeds 10 --plot robustness.png
+    python benchmarks/robustness.py --seeds 20 --sweeps missing
 """
 
 import argparse
@@ -27,6 +29,7 @@ from skchain.metrics import chain_scores, outlier_recall, segmentation_error
 NOISE_FRACTIONS = (0.0, 0.0025, 0.005, 0.01, 0.015, 0.02)
 OUTLIER_FRACTIONS = (0.0, 0.05, 0.1, 0.2, 0.3)
 MISSING_FRACTIONS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
+SWEEPS = ("noise", "outliers", "missing")
 
 
 def point(seeds, **scene_params):
@@ -98,20 +101,28 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--plot", help="write the curves to this PNG (needs matplotlib)")
+    parser.add_argument("--sweeps", nargs="+", choices=SWEEPS, default=list(SWEEPS),
+                        help="run only these sweeps (--plot needs all three)")
     args = parser.parse_args()
+    if args.plot and set(args.sweeps) != set(SWEEPS):
+        parser.error("--plot draws all three sweeps; drop --sweeps or --plot")
     seeds = range(args.seeds)
-    noise = sweep(
+    noise = outliers = missing = None
+    if "noise" in args.sweeps:
+        noise = sweep(
         f"noise ({args.seeds} seeds)", NOISE_FRACTIONS, "extent fraction", seeds,
-        lambda value: {"noise": value, "noise_units": "extent"},
-    )
-    outliers = sweep(
-        f"outlier trajectories at 1 px ({args.seeds} seeds)", OUTLIER_FRACTIONS, "outlier fraction", seeds,
-        lambda value: {"noise": 1.0, "outlier_fraction": value},
-    )
-    missing = sweep(
-        f"missing entries (tracks lost and found) at 1 px ({args.seeds} seeds)", MISSING_FRACTIONS,
-        "missing fraction", seeds, lambda value: {"noise": 1.0, "missing_fraction": value},
-    )
+            lambda value: {"noise": value, "noise_units": "extent"},
+        )
+    if "outliers" in args.sweeps:
+        outliers = sweep(
+            f"outlier trajectories at 1 px ({args.seeds} seeds)", OUTLIER_FRACTIONS, "outlier fraction",
+            seeds, lambda value: {"noise": 1.0, "outlier_fraction": value},
+        )
+    if "missing" in args.sweeps:
+        missing = sweep(
+            f"missing entries (tracks lost and found) at 1 px ({args.seeds} seeds)", MISSING_FRACTIONS,
+            "missing fraction", seeds, lambda value: {"noise": 1.0, "missing_fraction": value},
+        )
     if args.plot:
         plot(noise, outliers, missing, args.plot)
 

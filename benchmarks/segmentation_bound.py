@@ -21,7 +21,7 @@ one scene. For each scene family it prints:
 - ``walk``: the share of rows that k-subspaces started *from the true
   labelling* moves to another part (0 when the truth is a fixed point).
 
-    python benchmarks/segmentation_bound.py --seeds 20
+    python benchmarks/segmentation_bound.py --seeds 20 [--families lost]
 """
 
 import argparse
@@ -88,12 +88,19 @@ def scene_figures(scene):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--families", nargs="+", metavar="WORD",
+                        help="only the scene families whose name holds one of these words "
+                             "(for example: lost)")
     args = parser.parse_args()
     n = args.seeds
+    families = [
+        (name, params) for name, params in FAMILIES
+        if not args.families or any(word in name for word in args.families)
+    ]
     print(f"synthetic person, {n} seeds; counts are scenes out of {n}")
     print(f"  {'scenes':<25} {'noise':>6}  {'exact':>5}  {'exact|truth':>11}  "
           f"{'found<truth':>11}  {'(LOO)':>5}  {'walk':>6}  {'time':>6}")
-    for name, params in FAMILIES:
+    for name, params in families:
         for noise in NOISES:
             start = time.perf_counter()
             rows = np.array([
