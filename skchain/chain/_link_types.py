@@ -127,7 +127,9 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
         residual_k, basis, completed = _observed_fit(stacked, weights, k)
         energy = residual_k - _observed_fit(stacked, weights, k + 1)[0]
         noise = _null_energy((completed @ basis) @ basis.T, weights, k, sigma2)
-    return float(np.sqrt(max(energy, 0.0) / max(noise, np.finfo(float).tiny)))
+    # Square roots first: a null energy near zero (a degenerate gappy fit)
+    # must give a huge statistic, not an overflow.
+    return float(np.sqrt(max(energy, 0.0)) / np.sqrt(max(noise, np.finfo(float).tiny)))
 
 
 def _residual_energy(rows, basis, weights=None):
