@@ -187,7 +187,7 @@ def test_ransac_on_gappy_tracks_keeps_the_inliers_and_finds_outliers():
     assert np.mean(column[~outliers] >= 0) > 0.85
 def test_chain_with_30_percent_of_tracks_lost():
     # 1 px of noise, 30% of the entries lost in stretches (seed 0; over 20
-    # seeds the benchmark measures 18 exact chains).
+    # seeds the benchmark measures 19 exact chains).
     scene = make_articulated("human", noise=1.0, missing_fraction=0.3, random_state=0)
     model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
     scores = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)
@@ -197,6 +197,74 @@ def test_chain_with_30_percent_of_tracks_lost():
     # Every link position is known in every frame, within a few pixels.
     for a, b, link in model.chains_[0].edges(data="position"):
         assert np.all(np.isfinite(link)) and link.shape == (60, 2)
+
+
+def test_the_fill_whose_parts_meet_most_closely_is_kept():
+    # 6.4 px, 30% lost (seed 8): the fill from 16 neighbours alone puts
+    # body tracks into the limbs and the chain is wrong; 24 neighbours
+    # segment it right, and their parts meet more closely along the tree.
+    from skchain.chain._trees import tree_tightness
+
+    scene = make_articulated("human", noise=6.4, missing_fraction=0.3, random_state=8)
+    fits = {
+        k: KinematicChainEstimator(10, fill_neighbors=k, random_state=0).fit(scene.X)
+        for k in (16, 24)
+    }
+    exact = {k: chain_scores(scene.chains, m.chains_, scene.labels, m.labels_)["exact"]
+             for k, m in fits.items()}
+    assert exact == {16: 0.0, 24: 1.0}
+    assert tree_tightness(fits[24].graph_) < tree_tightness(fits[16].graph_)
+    both = KinematicChainEstimator(10, fill_neighbors=(16, 24), random_state=0).fit(scene.X)
+    assert both.fill_neighbors_ == 24
+    # The kept fit is that fill's fit, attribute for attribute.
+    assert np.array_equal(both.labels_, fits[24].labels_)
+    assert np.array_equal(both.hull_gaps_, fits[24].hull_gaps_)
+    assert both.segmenter_ is not fits[24].segmenter_
+    assert both.score(scene.X) == pytest.approx(fits[24].score(scene.X))
+
+
+def test_fill_neighbors_only_matter_with_gaps():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    models = [KinematicChainEstimator(5, fill_neighbors=k, random_state=0).fit(scene.X)
+              for k in ((16, 12, 24), 8)]
+    assert all(m.fill_neighbors_ is None for m in models)
+    assert np.array_equal(models[0].labels_, models[1].labels_)
+
+
+@pytest.mark.parametrize("fill_neighbors", [(), (16, 0), (16, 2.5)])
+def test_bad_fill_neighbors_is_a_clear_error(fill_neighbors):
+    scene = make_articulated("arm", missing_fraction=0.3, random_state=0)
+    with pytest.raises(ValueError, match="fill_neighbors must be a positive int"):
+        KinematicChainEstimator(5, fill_neighbors=fill_neighbors).fit(scene.X)
+
+
+def test_only_the_kept_fit_warns():
+    # Every candidate fit warns of the duplicated tracks; the user hears
+    # only the kept fit's warnings, as many as that fit alone gives.
+    scene = make_articulated("arm", noise=0.5, missing_fraction=0.2, random_state=0)
+    X = np.vstack([scene.X, scene.X[:3]])
+
+    def duplicate_warnings(fill_neighbors):
+        with pytest.warns(UserWarning, match="duplicate trajectories") as caught:
+            model = KinematicChainEstimator(5, fill_neighbors=fill_neighbors, random_state=0).fit(X)
+        return model, sum("duplicate trajectories" in str(w.message) for w in caught)
+
+    model, count = duplicate_warnings((16, 12))
+    assert count == duplicate_warnings(model.fill_neighbors_)[1] >= 1
+
+
+def test_tree_tightness_is_the_capped_mean_along_the_spanning_tree():
+    import networkx as nx
+
+    from skchain.chain._trees import HULL_GAP_CUTOFF, tree_tightness
+
+    graph = nx.Graph()
+    graph.add_edge(0, 1, hull_gap=4.0)
+    graph.add_edge(1, 2, hull_gap=8.0)
+    graph.add_edge(0, 2, hull_gap=20.0)  # not in the tree
+    graph.add_edge(2, 3, hull_gap=float("inf"))  # a cut link costs the cut-off
+    assert tree_tightness(graph) == pytest.approx((4.0 + 8.0 + HULL_GAP_CUTOFF) / 3)
+    assert tree_tightness(nx.empty_graph(1)) == 0.0
 
 
 def test_hull_gap_ignores_frames_where_a_part_is_not_located():
