@@ -214,8 +214,9 @@ def test_the_fill_whose_parts_meet_most_closely_is_kept():
              for k, m in fits.items()}
     assert exact == {16: 0.0, 24: 1.0}
     assert tree_tightness(fits[24].graph_) < tree_tightness(fits[16].graph_)
-    both = KinematicChainEstimator(10, fill_neighbors=(16, 24), random_state=0).fit(scene.X)
-    assert both.fill_neighbors_ == 24
+    both = KinematicChainEstimator(10, fill_neighbors=(16, 24), random_state=0)
+    both.fit(make_articulated("human", noise=6.4, missing_fraction=0.3, random_state=3).X)
+    assert both.fit(scene.X).fill_neighbors_ == 24  # a refit forgets the first fit's choice
     # The kept fit is that fill's fit, attribute for attribute.
     assert np.array_equal(both.labels_, fits[24].labels_)
     assert np.array_equal(both.hull_gaps_, fits[24].hull_gaps_)

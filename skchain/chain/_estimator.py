@@ -328,8 +328,9 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
             if best is None or cost < best[0]:
                 fitted = {k: v for k, v in vars(self).items() if k.endswith("_") and not k.startswith("_")}
                 best = (cost, n_neighbors, fitted, caught)
-        _, self.fill_neighbors_, fitted, caught = best
+        _, n_neighbors, fitted, caught = best
         vars(self).update(fitted)
+        self.fill_neighbors_ = n_neighbors
         for record in caught:
             warnings.warn_explicit(record.message, record.category, record.filename, record.lineno)
         return self
