@@ -187,7 +187,7 @@ def test_ransac_on_gappy_tracks_keeps_the_inliers_and_finds_outliers():
     assert np.mean(column[~outliers] >= 0) > 0.85
 def test_chain_with_30_percent_of_tracks_lost():
     # 1 px of noise, 30% of the entries lost in stretches (seed 0; over 20
-    # seeds the benchmark measures 19 exact chains).
+    # seeds the benchmark measures 20 exact chains).
     scene = make_articulated("human", noise=1.0, missing_fraction=0.3, random_state=0)
     model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(scene.X)
     scores = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)
