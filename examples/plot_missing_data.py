@@ -69,5 +69,8 @@ print("complete :", np.round(link_errors(reference), 1))
 # ---------------
 # ``benchmarks/missing.py`` measures the patterns and fractions over many
 # seeds; the user guide's table gives the figures. With 30% of the entries
-# lost the chain is exact in 18 of 20 seeds at 1 px, 14 of 20 at 6.4 px (the
-# paper's 1% of the image extent), where complete tracks give 19.
+# lost the chain is exact in 20 of 20 seeds at 1 px and 19 of 20 at 6.4 px
+# (the paper's 1% of the image extent), as with complete tracks
+# (``benchmarks/segmentation_bound.py``). With gaps the estimator fits once
+# per first fill (``fill_neighbors``) and keeps the tightest tree, so such a
+# fit costs three; ``model.fill_neighbors_`` tells which fill won.
