@@ -304,13 +304,11 @@ class KinematicChainEstimator(SubspaceScoreMixin, ClusterMixin, BaseEstimator):
         """
         X, column = self._validate_trajectories(X)
         fills = self._fill_candidates()
-        if observed_frames(X).all():
-            self._fit_gaps(X, read_gaps(X), column)
-            self.fill_neighbors_ = None
-            return self
-        if len(fills) == 1:
+        complete = observed_frames(X).all()
+        if complete or len(fills) == 1:
+            # Without gaps there is nothing to fill: one fit, whatever the fills.
             self._fit_gaps(X, read_gaps(X, n_neighbors=fills[0]), column)
-            self.fill_neighbors_ = fills[0]
+            self.fill_neighbors_ = None if complete else fills[0]
             return self
         # With gaps, the first fill steers the segmentation, and at high
         # noise small changes of it change which tracks near a link go

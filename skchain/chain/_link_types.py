@@ -103,7 +103,7 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
         )
     k = basis_a.shape[1] + basis_b.shape[1] - 2  # the stacked rows' rank under an axis
     stacked = np.vstack([rows_a, rows_b])
-    n_rows, n_features = stacked.shape
+    n_rows = len(stacked)
     if min(n_rows, n_features) <= k:
         return np.inf
     split = len(rows_a)
@@ -124,8 +124,7 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
         energy = float(np.linalg.svd(stacked, compute_uv=False)[k] ** 2)
         noise = sigma2 * (np.sqrt(n_rows - k) + np.sqrt(n_features - k)) ** 2
     else:
-        residual_k, basis, completed = _observed_fit(stacked, weights, k)
-        energy = residual_k - _observed_fit(stacked, weights, k + 1)[0]
+        energy, basis, completed = _extra_energy(stacked, weights, k)
         noise = _null_energy((completed @ basis) @ basis.T, weights, k, sigma2)
     # Square roots first: a null energy near zero (a degenerate gappy fit)
     # must give a huge statistic, not an overflow.
@@ -146,6 +145,16 @@ def _observed_fit(rows, weights, dim):
     return _residual_energy(rows, basis, weights), basis, completed
 
 
+def _extra_energy(rows, weights, k):
+    """Observed energy of the (k+1)-th direction of ``rows``, and their rank-k fit.
+
+    The best rank-k fit's observed residual less the best rank-(k+1) fit's;
+    returns it with the rank-k basis and completion.
+    """
+    residual_k, basis, completed = _observed_fit(rows, weights, k)
+    return residual_k - _observed_fit(rows, weights, k + 1)[0], basis, completed
+
+
 def _null_energy(model, weights, k, sigma2):
     """The (k+1)-th direction's observed energy when the rank-k ``model`` is the truth.
 
@@ -157,7 +166,7 @@ def _null_energy(model, weights, k, sigma2):
     draws = []
     for _ in range(_NULL_DRAWS):
         noisy = model + np.sqrt(sigma2) * rng.normal(size=model.shape) * weights
-        draws.append(_observed_fit(noisy, weights, k)[0] - _observed_fit(noisy, weights, k + 1)[0])
+        draws.append(_extra_energy(noisy, weights, k)[0])
     return float(np.mean(draws))
 
 
