@@ -64,6 +64,17 @@ def test_complete_locally_is_exact_on_a_noise_free_rigid_scene():
     assert _fill_error(scene, filled, truth) < 0.02 * scene.extent
 
 
+@pytest.mark.parametrize("bad", [dict(n_neighbors=0), dict(n_neighbors=2.5), dict(n_iter=-1)])
+def test_complete_locally_names_a_bad_setting(bad):
+    scene = make_articulated("arm", missing_fraction=0.3, random_state=0)
+    name = next(iter(bad))
+    with pytest.raises(ValueError, match=f"{name} must be an int"):
+        complete_locally(scene.X, scene.observed, **bad)
+    if name == "n_neighbors":
+        with pytest.raises(ValueError, match="n_neighbors must be an int"):
+            read_gaps(scene.X, **bad)
+
+
 def test_part_subspaces_fill_noise_free_parts_exactly():
     scene = make_articulated("human", missing_fraction=0.3, random_state=0)
     truth = make_articulated("human", random_state=0).X

@@ -10,6 +10,8 @@ neighbours' gaps are filled the same way, so the fills are refined
 together, a few rounds of expectation-maximisation of local models.
 """
 
+from numbers import Integral
+
 import numpy as np
 
 # Local affine model: a mean and 3 directions (a rigid part's affine hull).
@@ -114,6 +116,12 @@ def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
     completed : ndarray of shape (n_trajectories, 2 * n_frames)
         Observed entries unchanged, the others filled.
 
+    Raises
+    ------
+    ValueError
+        If ``n_neighbors`` is not a positive int or ``n_iter`` a
+        non-negative one.
+
     Examples
     --------
     >>> import numpy as np
@@ -125,6 +133,9 @@ def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
     >>> bool(np.sqrt(np.mean((filled - truth) ** 2)) < 0.01 * scene.extent)
     True
     """
+    for name, value, least in (("n_neighbors", n_neighbors, 1), ("n_iter", n_iter, 0)):
+        if not isinstance(value, Integral) or isinstance(value, bool) or value < least:
+            raise ValueError(f"{name} must be an int of at least {least}, got {value!r}.")
     n_tracks, n_frames = observed.shape
     points = np.where(observed[..., None], X.reshape(n_tracks, n_frames, 2), 0.0)
     if observed.all():
