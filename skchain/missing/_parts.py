@@ -39,6 +39,18 @@ def _ridged(gram):
     return gram + ridge * np.eye(dim)
 
 
+def _weighted_grams(weights, vectors):
+    """``sum_f weights[n, f] * outer(vectors[f], vectors[f])`` for every ``n``, as one product.
+
+    The Gram matrices of a weighted least-squares fit per row, batched: a
+    matrix product with the vectors' outer products (n x f times f x d^2)
+    instead of a three-operand einsum, which loops in C without BLAS.
+    """
+    dim = vectors.shape[1]
+    outer = (vectors[:, :, None] * vectors[:, None, :]).reshape(len(vectors), dim * dim)
+    return (weights @ outer).reshape(len(weights), dim, dim)
+
+
 def _solve(gram, target):
     """Batched symmetric solves with a relative ridge against rank deficiency."""
     return np.linalg.solve(_ridged(gram), target[..., None])[..., 0]
@@ -81,6 +93,7 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     dim = int(min(dim, *rows.shape))
     basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
     values = np.where(weights > 0, rows, 0.0)
+    weighted_values = weights * values
     # Frames (features) seen by too few rows keep the starting fill's motion.
     determined = weights.sum(axis=0) > dim
     coefficients = start @ basis
@@ -97,13 +110,12 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
         deviations = coefficients - mean
         spread = deviations.T @ deviations / len(rows) + uncertainty
         precision = noise * np.linalg.inv(_ridged(spread))
-        weighted = basis.T[None] * weights[:, None, :]  # (n, dim, features)
-        gram = weighted @ basis + precision
-        target = np.einsum("ndf,nf->nd", weighted, values) + precision @ mean
+        gram = _weighted_grams(weights, basis) + precision
+        target = weighted_values @ basis + precision @ mean
         coefficients = _solve(gram, target)
         uncertainty = noise * np.mean(np.linalg.inv(_ridged(gram)), axis=0)
-        gram_b = np.einsum("nf,nd,ne->fde", weights, coefficients, coefficients)
-        target_b = np.einsum("nf,nf,nd->fd", weights, values, coefficients)
+        gram_b = _weighted_grams(weights.T, coefficients)
+        target_b = weighted_values.T @ coefficients
         basis = np.where(determined[:, None], _solve(gram_b, target_b), basis)
         # Re-orthonormalize, carrying the coefficients along.
         q, r = np.linalg.qr(basis)
