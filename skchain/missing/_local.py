@@ -111,19 +111,29 @@ def overlap_neighbors(
     m = observed.astype(float)
     p = np.where(observed[..., None], points, 0.0)
     squares = np.sum(p**2, axis=2)
-    mc, pc, sc = m[candidates], p[candidates], squares[candidates]
+    # sum_f m_if m_jf |p_if - p_jf|^2 = [s_i, m_i, x_i, y_i] . [m_j, s_j, -2 x_j, -2 y_j]
+    # over the frames: one matrix product per block.
+    left = np.hstack([squares, m, p[..., 0], p[..., 1]])
+    right = np.hstack([m, squares, -2 * p[..., 0], -2 * p[..., 1]])[candidates].T
+    # Frame counts are small integers, exact in single precision at half the cost.
+    m32 = m.astype(np.float32)
+    mc = m32[candidates].T
+    # Where each query sits among the candidates (-1: not there), so that
+    # a track is kept from being its own neighbor without a block-sized mask.
+    position = np.full(len(points), -1)
+    position[candidates] = np.arange(len(candidates))
     neighbors = np.empty((len(queries), n_neighbors), dtype=np.intp)
     nearest = np.empty((len(queries), n_neighbors))
     for start in range(0, len(queries), _BLOCK):
         rows = queries[start : start + _BLOCK]
-        # sum_f m_if m_jf |p_if - p_jf|^2, three matrix products.
-        total = squares[rows] @ mc.T + m[rows] @ sc.T
-        total -= 2 * (p[rows, :, 0] @ pc[:, :, 0].T + p[rows, :, 1] @ pc[:, :, 1].T)
-        common = m[rows] @ mc.T
+        distances = left[rows] @ right
+        common = m32[rows] @ mc
+        np.maximum(distances, 0.0, out=distances)
         with np.errstate(divide="ignore", invalid="ignore"):
-            distances = np.maximum(total, 0.0) / common
+            distances /= common
         distances[common < min_overlap] = np.inf
-        distances[rows[:, None] == candidates[None, :]] = np.inf
+        among = np.flatnonzero(position[rows] >= 0)
+        distances[among, position[rows[among]]] = np.inf
         order = np.argpartition(distances, n_neighbors - 1, axis=1)[:, :n_neighbors]
         neighbors[start : start + len(rows)] = candidates[order]
         nearest[start : start + len(rows)] = np.sqrt(np.take_along_axis(distances, order, axis=1))
@@ -154,6 +164,42 @@ def _initial_fill(points, observed, neighbors):
     held = _hold_nearest(points, observed)
     guess = np.where((seen > 0)[..., None], guess, held)
     return np.where(observed[..., None], points, guess)
+
+
+def _local_models(local, dim):
+    """Mean and ``dim`` leading directions of each neighborhood, from its small Gram matrix.
+
+    Parameters
+    ----------
+    local : ndarray of shape (n_trajectories, n_neighbors, n_features)
+        Each trajectory's neighbors.
+
+    Returns
+    -------
+    mean : ndarray of shape (n_trajectories, n_features)
+    energies : ndarray of shape (n_trajectories, dim + 1)
+        The squared singular values of the centered neighbors along the
+        ``dim`` directions, then the energy left beyond them.
+    directions : ndarray of shape (n_trajectories, dim, n_features)
+        Orthonormal.
+    """
+    mean = local.mean(axis=1)
+    centered = local - mean[:, None]
+    # The neighbors are fewer than the features: the eigenvectors of their
+    # n_neighbors x n_neighbors Gram matrix give the directions at a
+    # fraction of the cost of a batched SVD. Energies below the Gram
+    # matrix's rounding are lost, but the noise floor is far above them.
+    gram = centered @ centered.transpose(0, 2, 1)
+    eigenvalues, eigenvectors = np.linalg.eigh(gram)
+    leading = eigenvalues[:, ::-1][:, :dim]
+    directions = np.einsum("pkd,pkc->pdc", eigenvectors[:, :, ::-1][:, :, :dim], centered)
+    norms = np.linalg.norm(directions, axis=2, keepdims=True)
+    # A direction of no energy (coinciding neighbors) stays zero: the
+    # shrinkage then takes the fill to the neighbors' mean.
+    directions /= np.maximum(norms, np.finfo(float).tiny)
+    rest = np.trace(gram, axis1=1, axis2=2) - leading.sum(axis=1)
+    energies = np.column_stack([np.maximum(leading, 0.0), np.maximum(rest, 0.0)])
+    return mean, energies, directions
 
 
 def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
@@ -217,20 +263,17 @@ def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
     values = points.reshape(n_tracks, -1)
     dim = min(_AFFINE_DIM, k - 1)
     for _ in range(n_iter):
-        local = filled[neighbors]  # (P, k, 2F)
-        mean = local.mean(axis=1)
-        _, spread, directions = np.linalg.svd(local - mean[:, None], full_matrices=False)
+        mean, energies, directions = _local_models(filled[neighbors], dim)
         # Probabilistic PCA of the neighbors: a direction's coefficient is
         # shrunk by how weak it is against the noise left beyond the model,
         # so a trajectory that does not fit (another part's, near a link)
         # cannot be extrapolated far along a direction made of noise.
-        variance = spread[:, :dim] ** 2 / k
-        noise = np.sum(spread[:, dim:] ** 2, axis=1) / (k * max(values.shape[1] - dim, 1))
+        variance = energies[:, :dim] / k
+        noise = energies[:, dim] / (k * max(values.shape[1] - dim, 1))
         # With one neighbor (two tracks in all) there is no direction to fit
         # (dim 0): the fill is that neighbor's track.
         floor = NOISE_VARIANCE_FLOOR * variance[:, 0] if dim else 0.0
         noise = np.maximum(noise, floor) + 1e-300
-        directions = directions[:, :dim]
         weighted = directions * weights[:, None, :]
         gram = weighted @ directions.transpose(0, 2, 1)
         # Neighbors that coincide (exact duplicates, a still scene) have no
