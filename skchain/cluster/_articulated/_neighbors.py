@@ -9,11 +9,20 @@ from .._sparse_graph import nearest_rows, self_first
 def mean_image_distances(X):
     """Mean image distance between every pair of trajectories, over the frames."""
     points = X.reshape(X.shape[0], -1, 2)
-    distances = np.zeros((X.shape[0], X.shape[0]))
-    # Frame by frame keeps the memory at n^2 instead of n^2 * n_frames.
+    n = X.shape[0]
+    distances = np.zeros((n, n))
+    dx, dy = np.empty((n, n)), np.empty((n, n))
+    # Frame by frame keeps the memory at n^2 instead of n^2 * n_frames; the
+    # in-place square root of the squares runs several times faster than
+    # np.hypot and allocates nothing per frame.
     for frame in range(points.shape[1]):
         x, y = points[:, frame, 0], points[:, frame, 1]
-        distances += np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+        np.subtract.outer(x, x, out=dx)
+        np.subtract.outer(y, y, out=dy)
+        np.multiply(dx, dx, out=dx)
+        np.multiply(dy, dy, out=dy)
+        dx += dy
+        distances += np.sqrt(dx, out=dx)
     return distances / points.shape[1]
 
 

@@ -30,6 +30,44 @@ def _squared_norms(residuals):
     return np.einsum("...f,...f->...", residuals, residuals)
 
 
+# A squared residual below this fraction of its row's squared norm is
+# recomputed from the residual itself: the difference of squared norms
+# keeps an error of about 1e-11 of the norm (measured on the person), so
+# above this it is exact to 1e-5, far below any effect on an affinity,
+# and below it (noise-free tracks in their own part's model) it is rounding.
+_CANCELLATION = 1e-6
+
+
+def squared_residuals_to_models(X, bases, sq_norms):
+    """``r2[i, j]``: squared distance of row ``j`` of ``X`` to the span of ``bases[i]``.
+
+    ``||x||**2 - ||B.T x||**2`` for every pair, a tenth of the cost of
+    forming every residual (``n x n x n_features``); the pairs where the
+    difference cancels (``_CANCELLATION``) take the explicit residual,
+    :func:`~skchain.subspace.residuals_to_subspace`.
+
+    Parameters
+    ----------
+    X : ndarray of shape (n_samples, n_features)
+    bases : ndarray of shape (n_models, n_features, dim)
+        Orthonormal columns (zero columns allowed).
+    sq_norms : ndarray of shape (n_samples,)
+        The rows' squared norms.
+
+    Returns
+    -------
+    r2 : ndarray of shape (n_models, n_samples)
+    """
+    r2 = np.empty((len(bases), len(X)))
+    for models in blocks(len(bases), X.shape[0] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES):
+        r2[models] = sq_norms - _squared_norms(np.matmul(X, bases[models]))
+    models, rows = np.nonzero(r2 < _CANCELLATION * sq_norms)
+    for pairs in blocks(len(models), bases.shape[1] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES):
+        basis, row = bases[models[pairs]], X[rows[pairs], None, :]
+        r2[models[pairs], rows[pairs]] = _squared_norms(residuals_to_subspace(row, basis))[:, 0]
+    return r2
+
+
 def residual_affinity(X, order, n_neighbors, dim, scale):
     """Affinity from how well each trajectory fits the other's local motion model.
 
@@ -43,12 +81,8 @@ def residual_affinity(X, order, n_neighbors, dim, scale):
     (:func:`~._neighbors.image_order`).
     """
     bases = neighborhood_bases(X, order[:, : n_neighbors + 1], dim)
-    r2 = np.empty((len(X), len(X)))
-    # Blocks of models at a time: the residual of every row to every model,
-    # (n, n, n_features), would dominate the memory.
-    for models in blocks(len(X), X.size, max_entries=CACHE_BLOCK_ENTRIES):
-        r2[models] = _squared_norms(residuals_to_subspace(X, bases[models]))
     sq_norms = _squared_norms(X)
+    r2 = squared_residuals_to_models(X, bases, sq_norms)
     own = np.take_along_axis(r2, order[:, 1 : n_neighbors + 1], axis=1)
     sigma2 = inlier_scale(own, sq_norms)
     affinity = np.exp(-(r2 + r2.T) / (2.0 * scale**2 * sigma2))
