@@ -162,3 +162,22 @@ def test_threads_do_not_change_the_segmentation(graph):
     np.testing.assert_array_equal(threaded.labels_, serial.labels_)
     assert threaded.neighborhood_ == serial.neighborhood_
     assert threaded.residual_ == pytest.approx(serial.residual_, rel=1e-12)
+
+
+@pytest.mark.parametrize("noise", [1.0, 0.0])
+def test_residuals_to_models_match_the_explicit_residuals(noise):
+    # The difference of squared norms cancels for rows in their own part's
+    # model; noise-free tracks put every such pair at the rounding level,
+    # where the explicit residual must be taken instead.
+    from skchain.cluster._articulated._residuals import squared_residuals_to_models
+    from skchain.subspace import gram_basis, residuals_to_subspace
+
+    scene = make_articulated("arm", noise=noise, random_state=0)
+    X = scene.X
+    bases = np.stack([gram_basis(X[scene.labels == k][:12], 4) for k in range(5)])
+    sq_norms = np.einsum("ij,ij->i", X, X)
+    found = squared_residuals_to_models(X, bases, sq_norms)
+    explicit = np.stack([np.sum(residuals_to_subspace(X, basis) ** 2, axis=1) for basis in bases])
+    own = found[scene.labels, np.arange(len(X))]
+    assert np.all(own <= 1e-20 * sq_norms) if noise == 0 else np.all(own > 0)
+    np.testing.assert_allclose(found, explicit, rtol=1e-5, atol=1e-18 * sq_norms.max())

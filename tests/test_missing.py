@@ -436,6 +436,50 @@ def test_neighbors_are_found_blockwise_as_from_the_whole_matrix(monkeypatch):
     np.testing.assert_allclose(np.sort(np.take_along_axis(distances, found, axis=1), axis=1), nearest)
 
 
+@pytest.mark.parametrize("queries_among_candidates", [True, False])
+def test_neighbors_of_some_queries_among_some_candidates(queries_among_candidates):
+    from skchain.missing import _local
+
+    rng = np.random.default_rng(1)
+    points = rng.normal(size=(200, 10, 2))
+    observed = rng.uniform(size=(200, 10)) > 0.3
+    candidates = np.arange(0, 200, 2)
+    queries = np.arange(0, 60, 3) if queries_among_candidates else np.arange(1, 60, 2)
+    distances = _local.overlap_distances(points, observed)[np.ix_(queries, candidates)]
+    found, nearest = _local.overlap_neighbors(points, observed, 8, queries=queries, candidates=candidates)
+    assert np.isin(found, candidates).all() and not (found == queries[:, None]).any()
+    expected = np.sort(np.partition(distances, 7, axis=1)[:, :8], axis=1)
+    np.testing.assert_allclose(np.sort(nearest, axis=1), expected)
+
+
+def test_local_models_are_the_neighborhoods_principal_directions():
+    # The Gram-matrix shortcut must give what an SVD of the centered
+    # neighbors gives: the leading energies, the energy left, the span.
+    from skchain.missing._local import _local_models
+
+    rng = np.random.default_rng(0)
+    local = rng.normal(size=(50, 16, 4)) @ rng.normal(size=(50, 4, 60))
+    local += 1e-3 * rng.normal(size=local.shape)
+    mean, energies, directions = _local_models(local, 3)
+    centered = local - local.mean(axis=1, keepdims=True)
+    _, singular, vt = np.linalg.svd(centered, full_matrices=False)
+    np.testing.assert_allclose(mean, local.mean(axis=1))
+    np.testing.assert_allclose(energies[:, :3], singular[:, :3] ** 2, rtol=1e-10)
+    np.testing.assert_allclose(energies[:, 3], np.sum(singular[:, 3:] ** 2, axis=1), rtol=1e-6)
+    projector = directions.transpose(0, 2, 1) @ directions
+    np.testing.assert_allclose(projector, vt[:, :3].transpose(0, 2, 1) @ vt[:, :3], atol=1e-8)
+
+
+def test_weighted_grams_are_the_per_row_gram_matrices():
+    from skchain.missing._parts import _weighted_grams
+
+    rng = np.random.default_rng(0)
+    weights = (rng.uniform(size=(30, 40)) > 0.3).astype(float)
+    vectors = rng.normal(size=(40, 5))
+    expected = np.einsum("nf,fd,fe->nde", weights, vectors, vectors)
+    np.testing.assert_allclose(_weighted_grams(weights, vectors), expected, atol=1e-12)
+
+
 def _born_late(X, seen, rows):
     """``X`` with ``rows`` seen only in their last ``seen`` frames (born late, as real tracks are)."""
     X = X.copy()
