@@ -6,7 +6,8 @@ Prints, over ``--seeds`` random scenes each:
   levels, including the paper-style 1% of the image extent: mean
   misclassification, scenes whose chain is exactly right (same edge set after
   matching segments to parts), scenes whose link types are all right;
-- the same with the true segmentation given (the chain stage alone);
+- the same with the true segmentation given (the chain stage alone), also
+  with 30% of the entries lost;
 - two humans in one scene: scenes with two chains, each exactly right;
 - ten independent parts (each from a scene of its own): scenes split into
   ten chains of one node, with the automatic threshold and the paper's 0.1;
@@ -175,6 +176,8 @@ def main(argv=None):
     for noise in (0.5, 1.0, 2.0):
         sweep(f"  noise {noise} px", seeds, given=True, noise=noise)
     sweep("  noise 1% of the image extent (6.4 px)", seeds, given=True, noise=0.01, **extent)
+    for noise in (0.5, 1.0):
+        sweep(f"  noise {noise} px, 30% of the entries lost", seeds, given=True, noise=noise, missing_fraction=0.3)
     print("two humans in one scene")
     sweep("  noise 0.5 px", seeds, n_objects=2, noise=0.5)
     sweep("  noise 0.5 px, true segmentation", seeds, given=True, n_objects=2, noise=0.5)
