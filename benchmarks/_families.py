@@ -299,7 +299,14 @@ def _lsa(n_clusters, random_state):
     return KinematicChainEstimator(segmenter=segmenter, random_state=random_state)
 
 
-ESTIMATORS = {"default": _default, "lsa": _lsa}
+def _three_fills(n_clusters, random_state):
+    # One fit per first fill of the gaps, the tightest tree kept.
+    return KinematicChainEstimator(
+        n_clusters=n_clusters, fill_neighbors=(16, 12, 24), random_state=random_state
+    )
+
+
+ESTIMATORS = {"default": _default, "lsa": _lsa, "three-fills": _three_fills}
 
 
 def estimator_factory(spec):
@@ -308,7 +315,8 @@ def estimator_factory(spec):
     ``spec`` is a name of :data:`ESTIMATORS` (``"default"``: today's
     ``KinematicChainEstimator(n_clusters=k, random_state=0)``; ``"lsa"``: the
     paper's segmentation, ``LocalSubspaceClustering`` with the rank
-    estimated, as its segmenter), or ``"package.module:name"`` (or
+    estimated, as its segmenter; ``"three-fills"``: ``fill_neighbors=(16, 12,
+    24)``), or ``"package.module:name"`` (or
     ``"package.module.name"``) of a callable taking ``n_clusters`` and
     ``random_state``. When what it returns has no ``segmenter`` parameter
     it is taken as a segmenter, inside ``KinematicChainEstimator``.

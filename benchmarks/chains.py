@@ -177,7 +177,8 @@ def main(argv=None):
         sweep(f"  noise {noise} px", seeds, given=True, noise=noise)
     sweep("  noise 1% of the image extent (6.4 px)", seeds, given=True, noise=0.01, **extent)
     for noise in (0.5, 1.0):
-        sweep(f"  noise {noise} px, 30% of the entries lost", seeds, given=True, noise=noise, missing_fraction=0.3)
+        title = f"  noise {noise} px, 30% of the entries lost"
+        sweep(title, seeds, given=True, noise=noise, missing_fraction=0.3)
     print("two humans in one scene")
     sweep("  noise 0.5 px", seeds, n_objects=2, noise=0.5)
     sweep("  noise 0.5 px, true segmentation", seeds, given=True, n_objects=2, noise=0.5)

@@ -23,7 +23,8 @@ and of all 22.
 
 ``--patterns`` names the loss patterns of the synthetic section (those
 :func:`~skchain.datasets.make_articulated` does not know are skipped with a
-note), ``--skip-synthetic`` leaves that section out, and ``--cost`` times
+note), ``--fill-neighbors 16 12 24`` gives the chain several first fills there
+(one fit per fill), ``--skip-synthetic`` leaves that section out, and ``--cost`` times
 :class:`~skchain.LocalSubspaceClustering` with 30% of the entries lost
 against the complete scene, on 1,000 and on 10,000 tracks, with the peak
 memory that Python allocated (``tracemalloc``).
@@ -68,7 +69,7 @@ FRACTIONS = (0.0, 0.1, 0.3, 0.5)
 NOISES = ((1.0, "1 px"), (6.4, "6.4 px (1% extent)"))
 
 
-def synthetic(seeds, patterns=PATTERNS):
+def synthetic(seeds, patterns=PATTERNS, fill_neighbors=16):
     unknown = [p for p in patterns if p not in KNOWN_PATTERNS]
     if unknown:
         print(f"  (skipped: make_articulated has no loss pattern {', '.join(unknown)} here)")
@@ -93,7 +94,9 @@ def synthetic(seeds, patterns=PATTERNS):
                     with warnings.catch_warnings():
                         warnings.simplefilter("ignore", UserWarning)
                         try:
-                            model = KinematicChainEstimator(10, random_state=0).fit(scene.X)
+                            model = KinematicChainEstimator(
+                                10, fill_neighbors=fill_neighbors, random_state=0
+                            ).fit(scene.X)
                         except ValueError:
                             errors.append(1.0)
                             exact.append(0.0)
@@ -338,6 +341,13 @@ def main():
         default=",".join(PATTERNS),
         help=f"comma-separated loss patterns (known here: {', '.join(KNOWN_PATTERNS)})",
     )
+    parser.add_argument(
+        "--fill-neighbors",
+        type=int,
+        nargs="+",
+        default=[16],
+        help="the chain's fill_neighbors on the synthetic person (several: one fit per fill)",
+    )
     parser.add_argument("--skip-synthetic", action="store_true")
     parser.add_argument("--data", help="Hopkins 155 directory (optional)")
     parser.add_argument("--kt3dmoseg", help="KT3DMoSeg directory (optional)")
@@ -345,7 +355,8 @@ def main():
     parser.add_argument("--out", help="write the KT3DMoSeg table here (docs/benchmarks/generated)")
     args = parser.parse_args()
     if not args.skip_synthetic:
-        synthetic(range(args.seeds), [p.strip() for p in args.patterns.split(",") if p.strip()])
+        fills = args.fill_neighbors[0] if len(args.fill_neighbors) == 1 else tuple(args.fill_neighbors)
+        synthetic(range(args.seeds), [p.strip() for p in args.patterns.split(",") if p.strip()], fills)
     if args.data:
         hopkins(args.data)
     if args.kt3dmoseg:
