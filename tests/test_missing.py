@@ -549,17 +549,3 @@ def test_the_chi_square_bound_refuses_one_track_in_a_thousand_at_any_length():
     assert not too_short.any()
     for short in (dof[:, 0] <= 5, dof[:, 0] >= 40):  # as fair to short tracks as to long ones
         assert 0.0003 < refused[short].mean() < 0.003
-
-
-def test_the_refilled_tracks_are_segmented_by_the_member_first_chosen():
-    scene = make_articulated("arm", noise=0.5, missing_fraction=0.3, random_state=0)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        model = KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
-        complete = KinematicChainEstimator(n_clusters=5, random_state=0).fit(
-            make_articulated("arm", noise=0.5, random_state=0).X
-        )
-    assert model.segmenter_.get_params()["neighborhoods"] == [model.segmenter_.neighborhood_]
-    # Without gaps there is no second fit: the whole ensemble stays.
-    assert len(complete.segmenter_.get_params()["neighborhoods"]) > 1
-    assert segmentation_error(scene.labels, model.labels_) < 0.05

@@ -154,10 +154,7 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
     image_origin_ : ndarray of shape (2,)
         The image point moved to the origin before the chain stage.
     segmenter_, outlier_rejector_ : estimator or None
-        The fitted steps (None when precomputed or passthrough). With
-        gaps, the segmenter's last fit is to the refilled tracks, and an
-        ensemble segmenter keeps only the neighborhood its first fit chose
-        (its ``neighborhoods`` parameter says so).
+        The fitted steps (None when precomputed or passthrough).
     fill_neighbors_ : int or None
         The ``fill_neighbors`` value of the fit kept; None without gaps.
     observed_shares_ : ndarray of shape (n_segments,)

@@ -23,8 +23,7 @@ def refine_with_gaps(X, gaps, labels, centered, origin, segmenter, rejector, sub
     ``centered``) carries errors of several times the noise. Each part's
     subspace fitted to what was observed refills its gaps better
     (:func:`refill`); the segmentation and outlier rejection are then redone
-    on the refilled tracks (an ensemble segmenter with only the member it
-    chose, :func:`chosen_member_only`), refilled again with the new parts, and rejected
+    on the refilled tracks, refilled again with the new parts, and rejected
     tracks that fit a part where they were seen rejoin it (:func:`readmit`).
     A precomputed segmentation (``segmenter`` None) is refilled once.
 
@@ -42,27 +41,10 @@ def refine_with_gaps(X, gaps, labels, centered, origin, segmenter, rejector, sub
     if segmenter is None:
         return refilled, labels, dims_of
     labels = labels.copy()
-    labels[gaps.kept] = chosen_member_only(segmenter).fit(refilled[gaps.kept] + offset).labels_
+    labels[gaps.kept] = segmenter.fit(refilled[gaps.kept] + offset).labels_
     labels = reject_outliers(rejector, refilled + offset, gaps.kept, labels)
     refilled, dims_of = refill(values, gaps, labels, start, subspace_dim)
     return refilled, readmit(values, gaps, labels, refilled, dims_of), dims_of
-
-
-def chosen_member_only(segmenter):
-    """``segmenter`` set to refit with only the ensemble member its fit chose.
-
-    An ensemble segmenter (``neighborhoods``, fitted ``neighborhood_``, as
-    :class:`~skchain.ArticulatedMotionClustering`) segments the refilled
-    tracks with the neighborhood it chose on the first fill, at a fifth of
-    the cost of the whole ensemble. On three scene families with 30% of the
-    entries lost in four patterns (0.5% noise, 6 seeds each), this gave 35
-    exact chains of 72 against 36 and 15.5% misclassified against 15.3%.
-    Any other segmenter is returned as it is.
-    """
-    chosen = getattr(segmenter, "neighborhood_", None)
-    if chosen is None or "neighborhoods" not in segmenter.get_params():
-        return segmenter
-    return segmenter.set_params(neighborhoods=[chosen])
 
 
 def refill(values, gaps, labels, start, subspace_dim):
