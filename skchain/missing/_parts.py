@@ -21,6 +21,8 @@ Two rescues keep it well-posed where the data say little:
 
 import numpy as np
 
+from ..subspace import gram_basis
+
 # Relative ridge of every solve and inverse: a Gram matrix that is singular
 # (a row seen in fewer coordinates than the subspace has dimensions, exact
 # data with no noise to regularize the prior) stays invertible, and the
@@ -91,7 +93,12 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     True
     """
     dim = int(min(dim, *rows.shape))
-    basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
+    # The start's leading directions; a part's rows far outnumber its
+    # coordinates, and the small Gram matrix gives them for less.
+    if rows.shape[0] >= rows.shape[1]:
+        basis = gram_basis(start, dim)
+    else:
+        basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
     values = np.where(weights > 0, rows, 0.0)
     weighted_values = weights * values
     # Frames (features) seen by too few rows keep the starting fill's motion.
