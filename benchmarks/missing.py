@@ -27,7 +27,9 @@ note), ``--fill-neighbors 16 12 24`` gives the chain several first fills there
 (one fit per fill), ``--skip-synthetic`` leaves that section out, and ``--cost`` times
 :class:`~skchain.LocalSubspaceClustering` with 30% of the entries lost
 against the complete scene, on 1,000 and on 10,000 tracks, with the peak
-memory that Python allocated (``tracemalloc``).
+memory that Python allocated (``tracemalloc``), then
+:class:`~skchain.KinematicChainEstimator` on the person the same way (tracks
+lost and found, and KLT-like losses; with three first fills on 1,000).
 
     python benchmarks/missing.py --seeds 20 [--data ../shared/data/hopkins155]
     python benchmarks/missing.py --skip-synthetic --kt3dmoseg ../shared/data/kt3dmoseg --cost
@@ -333,6 +335,31 @@ def cost(sizes=(1_000, 10_000), fraction=0.3):
         )
 
 
+def chain_cost(sizes=(1_000, 10_000), fraction=0.3, patterns=("tracks", "klt")):
+    """The chain estimator on the person with ``fraction`` lost, against the complete person."""
+    print(
+        f"Cost of gaps: KinematicChainEstimator(10) on the person (100 frames, 1 px), "
+        f"{100 * fraction:.0f}% of the entries lost, against complete; three fills on 1,000 tracks only"
+    )
+    print(f"  {'tracks':>7}  {'pattern':>7}  {'complete':>9}  {'one fill':>16}  {'three fills':>16}")
+    for n_tracks in sizes:
+        for pattern in patterns:
+            scene = {"n_points": n_tracks // 10, "n_frames": 100, "noise": 1.0, "random_state": 0}
+            complete = make_articulated("human", **scene).X
+            gappy = make_articulated("human", missing_fraction=fraction, missing_pattern=pattern, **scene).X
+            complete_seconds, _ = _timed_fit(KinematicChainEstimator(10, random_state=0), complete)
+            cells = []
+            for fills in (16, (16, 12, 24)) if n_tracks <= 1_000 else (16,):
+                model = KinematicChainEstimator(10, fill_neighbors=fills, random_state=0)
+                seconds, _ = _timed_fit(model, gappy)
+                cells.append(f"{seconds:6.1f}s {seconds / complete_seconds:5.2f}x")
+            cells += ["-"] * (2 - len(cells))
+            print(
+                f"  {n_tracks:>7}  {pattern:>7}  {complete_seconds:8.2f}s  {cells[0]:>16}  {cells[1]:>16}",
+                flush=True,
+            )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
@@ -363,6 +390,7 @@ def main():
         kt3dmoseg(args.kt3dmoseg, out=args.out)
     if args.cost:
         cost()
+        chain_cost()
 
 
 if __name__ == "__main__":
