@@ -341,21 +341,26 @@ def chain_cost(sizes=(1_000, 10_000), fraction=0.3, patterns=("tracks", "klt")):
         f"Cost of gaps: KinematicChainEstimator(10) on the person (100 frames, 1 px), "
         f"{100 * fraction:.0f}% of the entries lost, against complete; three fills on 1,000 tracks only"
     )
-    print(f"  {'tracks':>7}  {'pattern':>7}  {'complete':>9}  {'one fill':>16}  {'three fills':>16}")
+    print(
+        f"  {'tracks':>7}  {'pattern':>7}  {'complete':>9}  {'one fill':>16}  {'peak memory':>11}"
+        f"  {'three fills':>16}"
+    )
     for n_tracks in sizes:
         for pattern in patterns:
             scene = {"n_points": n_tracks // 10, "n_frames": 100, "noise": 1.0, "random_state": 0}
             complete = make_articulated("human", **scene).X
             gappy = make_articulated("human", missing_fraction=fraction, missing_pattern=pattern, **scene).X
             complete_seconds, _ = _timed_fit(KinematicChainEstimator(10, random_state=0), complete)
-            cells = []
+            cells, peaks = [], []
             for fills in (16, (16, 12, 24)) if n_tracks <= 1_000 else (16,):
                 model = KinematicChainEstimator(10, fill_neighbors=fills, random_state=0)
-                seconds, _ = _timed_fit(model, gappy)
+                seconds, peak = _timed_fit(model, gappy)
                 cells.append(f"{seconds:6.1f}s {seconds / complete_seconds:5.2f}x")
+                peaks.append(peak)
             cells += ["-"] * (2 - len(cells))
             print(
-                f"  {n_tracks:>7}  {pattern:>7}  {complete_seconds:8.2f}s  {cells[0]:>16}  {cells[1]:>16}",
+                f"  {n_tracks:>7}  {pattern:>7}  {complete_seconds:8.2f}s  {cells[0]:>16}"
+                f"  {peaks[0] / 2**30:8.2f} GB  {cells[1]:>16}",
                 flush=True,
             )
 
