@@ -165,19 +165,26 @@ def test_threads_do_not_change_the_segmentation(graph):
 
 
 @pytest.mark.parametrize("noise", [1.0, 0.0])
-def test_residuals_to_models_match_the_explicit_residuals(noise):
+@pytest.mark.parametrize("block_entries", [2**18, 2**9])
+@pytest.mark.parametrize("n_parts", [5, 2])  # a fifth or a half of the pairs cancel
+def test_residuals_to_models_match_the_explicit_residuals(noise, block_entries, n_parts, monkeypatch):
     # The difference of squared norms cancels for rows in their own part's
     # model; noise-free tracks put every such pair at the rounding level,
-    # where the explicit residual must be taken instead.
-    from skchain.cluster._articulated._residuals import squared_residuals_to_models
+    # where the explicit residual must be taken instead (pair by pair, or a
+    # whole block of models where most pairs cancel).
+    from skchain.cluster._articulated import _residuals
     from skchain.subspace import gram_basis, residuals_to_subspace
 
+    monkeypatch.setattr(_residuals, "CACHE_BLOCK_ENTRIES", block_entries)
     scene = make_articulated("arm", noise=noise, random_state=0)
-    X = scene.X
-    bases = np.stack([gram_basis(X[scene.labels == k][:12], 4) for k in range(5)])
+    keep = scene.labels < n_parts
+    X, labels = scene.X[keep], scene.labels[keep]
+    models = [k for k in range(n_parts) for _ in range(3)]
+    bases = np.stack([gram_basis(X[labels == k][:12], 4) for k in models])
     sq_norms = np.einsum("ij,ij->i", X, X)
-    found = squared_residuals_to_models(X, bases, sq_norms)
+    found = _residuals.squared_residuals_to_models(X, bases, sq_norms)
     explicit = np.stack([np.sum(residuals_to_subspace(X, basis) ** 2, axis=1) for basis in bases])
-    own = found[scene.labels, np.arange(len(X))]
-    assert np.all(own <= 1e-20 * sq_norms) if noise == 0 else np.all(own > 0)
+    own = found[np.asarray(models)[:, None] == labels[None, :]]
+    if noise == 0:
+        assert np.all(own <= 1e-20 * sq_norms.max())
     np.testing.assert_allclose(found, explicit, rtol=1e-5, atol=1e-18 * sq_norms.max())

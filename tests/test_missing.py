@@ -437,9 +437,10 @@ def test_neighbors_are_found_blockwise_as_from_the_whole_matrix(monkeypatch):
 
 
 @pytest.mark.parametrize("queries_among_candidates", [True, False])
-def test_neighbors_of_some_queries_among_some_candidates(queries_among_candidates):
+def test_neighbors_of_some_queries_among_some_candidates(queries_among_candidates, monkeypatch):
     from skchain.missing import _local
 
+    monkeypatch.setattr(_local, "_BLOCK", 7)  # queries over several blocks
     rng = np.random.default_rng(1)
     points = rng.normal(size=(200, 10, 2))
     observed = rng.uniform(size=(200, 10)) > 0.3

@@ -87,8 +87,10 @@ def overlap_neighbors(
         Pairs seen together in fewer frames are infinitely far apart (and
         come last, in no particular order).
     queries, candidates : ndarray of int, default=None
-        The tracks whose neighbors are sought, and the tracks they may be
-        (all by default; a track is never its own neighbor).
+        The tracks whose neighbors are sought, and the distinct tracks
+        they may be (all by default). A track comes last among its own
+        candidates, with the pairs too short to compare, so it is its own
+        neighbor only when fewer than ``n_neighbors`` others overlap it.
 
     Returns
     -------
@@ -131,7 +133,7 @@ def overlap_neighbors(
         np.maximum(distances, 0.0, out=distances)
         with np.errstate(divide="ignore", invalid="ignore"):
             distances /= common
-        distances[common < min_overlap] = np.inf
+        distances[common < max(min_overlap, 1)] = np.inf
         among = np.flatnonzero(position[rows] >= 0)
         distances[among, position[rows[among]]] = np.inf
         order = np.argpartition(distances, n_neighbors - 1, axis=1)[:, :n_neighbors]
@@ -181,21 +183,23 @@ def _local_models(local, dim):
         The squared singular values of the centered neighbors along the
         ``dim`` directions, then the energy left beyond them.
     directions : ndarray of shape (n_trajectories, dim, n_features)
-        Orthonormal.
+        Unit rows, orthonormal along every direction of energy above the
+        Gram matrix's rounding.
     """
     mean = local.mean(axis=1)
     centered = local - mean[:, None]
-    # The neighbors are fewer than the features: the eigenvectors of their
-    # n_neighbors x n_neighbors Gram matrix give the directions at a
-    # fraction of the cost of a batched SVD. Energies below the Gram
-    # matrix's rounding are lost, but the noise floor is far above them.
+    # The eigenvectors of the neighbors' n_neighbors x n_neighbors Gram
+    # matrix give the directions at a fraction of the cost of a batched SVD.
+    # Energies below the Gram matrix's rounding are lost (a direction there
+    # is arbitrary), but the noise floor, far above them, shrinks its
+    # coefficient away.
     gram = centered @ centered.transpose(0, 2, 1)
     eigenvalues, eigenvectors = np.linalg.eigh(gram)
     leading = eigenvalues[:, ::-1][:, :dim]
     directions = np.einsum("pkd,pkc->pdc", eigenvectors[:, :, ::-1][:, :, :dim], centered)
     norms = np.linalg.norm(directions, axis=2, keepdims=True)
-    # A direction of no energy (coinciding neighbors) stays zero: the
-    # shrinkage then takes the fill to the neighbors' mean.
+    # Coinciding neighbors (no spread at all) give zero directions, which
+    # stay zero: the shrinkage then takes the fill to the neighbors' mean.
     directions /= np.maximum(norms, np.finfo(float).tiny)
     rest = np.trace(gram, axis1=1, axis2=2) - leading.sum(axis=1)
     energies = np.column_stack([np.maximum(leading, 0.0), np.maximum(rest, 0.0)])

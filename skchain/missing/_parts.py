@@ -93,9 +93,9 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     True
     """
     dim = int(min(dim, *rows.shape))
-    # The start's leading directions; a part's rows far outnumber its
-    # coordinates, and the small Gram matrix gives them for less.
-    if rows.shape[0] >= rows.shape[1]:
+    # The start's leading directions: for a part of more tracks than
+    # coordinates (thousands of tracks), from the small Gram matrix.
+    if rows.shape[0] > rows.shape[1]:
         basis = gram_basis(start, dim)
     else:
         basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)

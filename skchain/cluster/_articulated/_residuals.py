@@ -37,6 +37,10 @@ def _squared_norms(residuals):
 # and below it (noise-free tracks in their own part's model) it is rounding.
 _CANCELLATION = 1e-6
 
+# Above this share of cancelled pairs in a block of models, the whole block
+# takes explicit residuals (break-even measured near a quarter).
+_EXPLICIT_SHARE = 0.25
+
 
 def squared_residuals_to_models(X, bases, sq_norms):
     """``r2[i, j]``: squared distance of row ``j`` of ``X`` to the span of ``bases[i]``.
@@ -60,11 +64,26 @@ def squared_residuals_to_models(X, bases, sq_norms):
     """
     r2 = np.empty((len(bases), len(X)))
     for models in blocks(len(bases), X.shape[0] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES):
-        r2[models] = sq_norms - _squared_norms(np.matmul(X, bases[models]))
-    models, rows = np.nonzero(r2 < _CANCELLATION * sq_norms)
-    for pairs in blocks(len(models), bases.shape[1] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES):
-        basis, row = bases[models[pairs]], X[rows[pairs], None, :]
-        r2[models[pairs], rows[pairs]] = _squared_norms(residuals_to_subspace(row, basis))[:, 0]
+        block = sq_norms - _squared_norms(np.matmul(X, bases[models]))
+        cancelled = block < _CANCELLATION * sq_norms
+        if cancelled.mean() > _EXPLICIT_SHARE:
+            # Most pairs cancel (noise-free tracks, a few large parts):
+            # every residual of the block, formed whole, costs less than
+            # gathering the pairs one by one.
+            block_bases = bases[models]
+            for sub in blocks(len(block_bases), X.size, max_entries=CACHE_BLOCK_ENTRIES):
+                block[sub] = _squared_norms(residuals_to_subspace(X, block_bases[sub]))
+        else:
+            pair_models, pair_rows = np.nonzero(cancelled)
+            for pairs in blocks(
+                len(pair_models), bases.shape[1] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES
+            ):
+                basis = bases[models][pair_models[pairs]]
+                row = X[pair_rows[pairs], None, :]
+                block[pair_models[pairs], pair_rows[pairs]] = _squared_norms(
+                    residuals_to_subspace(row, basis)
+                )[:, 0]
+        r2[models] = block
     return r2
 
 
