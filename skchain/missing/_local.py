@@ -23,6 +23,38 @@ _AFFINE_DIM = 3
 _MIN_OVERLAP = 4
 
 
+def _overlap_factors(points, observed):
+    """The two sides of the overlap distances' one product, and the frame counts.
+
+    ``sum_f m_if m_jf |p_if - p_jf|^2 = [s_i, m_i, x_i, y_i] . [m_j, s_j,
+    -2 x_j, -2 y_j]`` over the frames (``m`` observed, ``s`` the squared
+    norms of the points, zero where unobserved): ``left @ right.T``. The
+    counts are ``m`` in single precision, where small integers are exact at
+    half the cost.
+    """
+    m = observed.astype(float)
+    p = np.where(observed[..., None], points, 0.0)
+    squares = np.sum(p**2, axis=2)
+    left = np.hstack([squares, m, p[..., 0], p[..., 1]])
+    right = np.hstack([m, squares, -2 * p[..., 0], -2 * p[..., 1]])
+    return left, right, m.astype(np.float32)
+
+
+def _mean_squares(left, counts, right_t, counts_t, min_overlap):
+    """Mean square distances of ``left``'s tracks to ``right_t``'s over their common frames.
+
+    Pairs seen together in fewer than ``min_overlap`` frames (or in none)
+    are infinitely far apart.
+    """
+    distances = left @ right_t
+    common = counts @ counts_t
+    np.maximum(distances, 0.0, out=distances)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distances /= common
+    distances[common < max(min_overlap, 1)] = np.inf
+    return distances
+
+
 def overlap_distances(points, observed, min_overlap=_MIN_OVERLAP):
     """Root-mean-square image distance of every pair over the frames both are seen.
 
@@ -49,15 +81,8 @@ def overlap_distances(points, observed, min_overlap=_MIN_OVERLAP):
     array([[inf,  5.],
            [ 5., inf]])
     """
-    m = observed.astype(float)
-    p = np.where(observed[..., None], points, 0.0)
-    squares = np.sum(p**2, axis=2)
-    # sum_f m_if m_jf |p_if - p_jf|^2, three matrix products.
-    total = squares @ m.T + m @ squares.T - 2 * (p[..., 0] @ p[..., 0].T + p[..., 1] @ p[..., 1].T)
-    common = m @ m.T
-    with np.errstate(divide="ignore", invalid="ignore"):
-        distances = np.sqrt(np.maximum(total, 0.0) / common)
-    distances[common < min_overlap] = np.inf
+    left, right, counts = _overlap_factors(points, observed)
+    distances = np.sqrt(_mean_squares(left, counts, right.T, counts.T, min_overlap))
     np.fill_diagonal(distances, np.inf)
     return distances
 
@@ -110,16 +135,8 @@ def overlap_neighbors(
     everyone = np.arange(len(points))
     queries = everyone if queries is None else np.asarray(queries)
     candidates = everyone if candidates is None else np.asarray(candidates)
-    m = observed.astype(float)
-    p = np.where(observed[..., None], points, 0.0)
-    squares = np.sum(p**2, axis=2)
-    # sum_f m_if m_jf |p_if - p_jf|^2 = [s_i, m_i, x_i, y_i] . [m_j, s_j, -2 x_j, -2 y_j]
-    # over the frames: one matrix product per block.
-    left = np.hstack([squares, m, p[..., 0], p[..., 1]])
-    right = np.hstack([m, squares, -2 * p[..., 0], -2 * p[..., 1]])[candidates].T
-    # Frame counts are small integers, exact in single precision at half the cost.
-    m32 = m.astype(np.float32)
-    mc = m32[candidates].T
+    left, right, counts = _overlap_factors(points, observed)
+    right_t, counts_t = right[candidates].T, counts[candidates].T
     # Where each query sits among the candidates (-1: not there), so that
     # a track is kept from being its own neighbor without a block-sized mask.
     position = np.full(len(points), -1)
@@ -128,12 +145,7 @@ def overlap_neighbors(
     nearest = np.empty((len(queries), n_neighbors))
     for start in range(0, len(queries), _BLOCK):
         rows = queries[start : start + _BLOCK]
-        distances = left[rows] @ right
-        common = m32[rows] @ mc
-        np.maximum(distances, 0.0, out=distances)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            distances /= common
-        distances[common < max(min_overlap, 1)] = np.inf
+        distances = _mean_squares(left[rows], counts[rows], right_t, counts_t, min_overlap)
         among = np.flatnonzero(position[rows] >= 0)
         distances[among, position[rows[among]]] = np.inf
         order = np.argpartition(distances, n_neighbors - 1, axis=1)[:, :n_neighbors]
