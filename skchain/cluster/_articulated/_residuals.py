@@ -64,13 +64,13 @@ def squared_residuals_to_models(X, bases, sq_norms):
     """
     r2 = np.empty((len(bases), len(X)))
     for models in blocks(len(bases), X.shape[0] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES):
-        block = sq_norms - _squared_norms(np.matmul(X, bases[models]))
+        block_bases = bases[models]
+        block = sq_norms - _squared_norms(np.matmul(X, block_bases))
         cancelled = block < _CANCELLATION * sq_norms
         if cancelled.mean() > _EXPLICIT_SHARE:
             # Most pairs cancel (noise-free tracks, a few large parts):
             # every residual of the block, formed whole, costs less than
             # gathering the pairs one by one.
-            block_bases = bases[models]
             for sub in blocks(len(block_bases), X.size, max_entries=CACHE_BLOCK_ENTRIES):
                 block[sub] = _squared_norms(residuals_to_subspace(X, block_bases[sub]))
         else:
@@ -78,7 +78,7 @@ def squared_residuals_to_models(X, bases, sq_norms):
             for pairs in blocks(
                 len(pair_models), bases.shape[1] * bases.shape[2], max_entries=CACHE_BLOCK_ENTRIES
             ):
-                basis = bases[models][pair_models[pairs]]
+                basis = block_bases[pair_models[pairs]]
                 row = X[pair_rows[pairs], None, :]
                 block[pair_models[pairs], pair_rows[pairs]] = _squared_norms(
                     residuals_to_subspace(row, basis)
