@@ -111,7 +111,7 @@ def segment_parts(X, gaps, column, segmenter, rejector, subspace_dim):
         The complete trajectories in image coordinates, where links are located.
     """
     labels = segment(segmenter, gaps, column)
-    labels = reject_outliers(rejector, gaps.filled, gaps.kept, labels)
+    labels = reject_outliers(rejector, X, gaps.filled, gaps.kept, labels)
     centered, origin = center_image(gaps.filled)
     if gaps.complete:
         dims_of = {

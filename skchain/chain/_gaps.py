@@ -42,7 +42,7 @@ def refine_with_gaps(X, gaps, labels, centered, origin, segmenter, rejector, sub
         return refilled, labels, dims_of
     labels = labels.copy()
     labels[gaps.kept] = segmenter.fit(refilled[gaps.kept] + offset).labels_
-    labels = reject_outliers(rejector, refilled + offset, gaps.kept, labels)
+    labels = reject_outliers(rejector, X, refilled + offset, gaps.kept, labels)
     refilled, dims_of = refill(values, gaps, labels, start, subspace_dim)
     return refilled, readmit(values, gaps, labels, refilled, dims_of), dims_of
 

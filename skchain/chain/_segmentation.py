@@ -45,10 +45,21 @@ def segment(segmenter, gaps, column):
     return labels
 
 
-def reject_outliers(rejector, X, kept, labels):
-    """Labels after ``rejector`` (None: unchanged), fitted to the ``kept`` (long enough) rows."""
+def reject_outliers(rejector, X, filled, kept, labels):
+    """Labels after ``rejector`` (None: unchanged), fitted to the ``kept`` (long enough) rows.
+
+    ``X`` holds the trajectories with their gaps (``NaN``), ``filled`` the
+    same with the gaps filled. A :class:`~skchain.SubspaceRANSAC` is given
+    both, and judges each track on what was observed of it; any other
+    rejector is fitted to the filled rows.
+    """
     if rejector is None:
         return labels
     labels = labels.copy()
-    labels[kept] = np.asarray(rejector.fit(X[kept], labels[kept]).labels_)
+    if isinstance(rejector, SubspaceRANSAC):
+        rejector._validate_params()
+        fitted = rejector._fit(X[kept], labels[kept], filled=filled[kept])
+    else:
+        fitted = rejector.fit(filled[kept], labels[kept])
+    labels[kept] = np.asarray(fitted.labels_)
     return labels

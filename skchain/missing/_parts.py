@@ -22,6 +22,7 @@ Two rescues keep it well-posed where the data say little:
 import numpy as np
 
 from ..subspace import gram_basis
+from ..utils import OBSERVED_ROUNDING
 
 # Relative ridge of every solve and inverse: a Gram matrix that is singular
 # (a row seen in fewer coordinates than the subspace has dimensions, exact
@@ -205,6 +206,12 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
     residual = (completed - (completed @ basis) @ basis.T)[observed]
     dof = max(observed.sum() - base_dim * sum(rows.shape), 1)
     sigma = np.sqrt(np.sum(residual**2) / dof)
+    # Exact tracks leave only the fit's own precision as residual, which is
+    # not noise: noise of that level on the fills alone, and none where
+    # observed, would read as structure. Below the floor every entry is
+    # brought to it; real noise is far above it and is left as measured.
+    floor = OBSERVED_ROUNDING * np.sqrt(np.mean(completed**2))
+    scale = np.where(observed, np.sqrt(max(floor**2 - sigma**2, 0.0)), max(sigma, floor))
     rng = np.random.default_rng(random_state)
-    noisy = np.where(observed, completed, completed + sigma * rng.standard_normal(rows.shape))
+    noisy = completed + scale * rng.standard_normal(rows.shape)
     return int(dimension(noisy)), completed

@@ -4,7 +4,7 @@ import warnings
 
 import numpy as np
 
-from ..utils import RESIDUAL_ROUNDING
+from ..utils import OBSERVED_ROUNDING
 from ._assign import label_on_observed, observed_fit, segment_noise
 from ._local import overlap_neighbors
 
@@ -90,9 +90,7 @@ def label_short_tracks(gaps, labels, bases, means=None):
             # freedom) is kept too.
             per_dof = energy[members, k] / np.maximum(noise[k], np.finfo(float).tiny) / dof[members, k]
             loosest[k] = np.quantile(per_dof, MEMBER_QUANTILE)
-    seen = values[weights > 0]
-    # Exact data leave a segment no noise to measure residuals in.
-    floor = (RESIDUAL_ROUNDING * np.sqrt(np.mean((seen - seen.mean()) ** 2))) ** 2 if seen.size else 0.0
+    floor = _noise_floor(values, weights)
     out = np.full(len(segmented), -1)
     out[segmented] = labels
     rest = np.flatnonzero(~segmented)
@@ -104,6 +102,12 @@ def label_short_tracks(gaps, labels, bases, means=None):
         )
         _warn_unlabeled(out[rest] < 0, too_short, len(out), _largest_dim(bases))
     return out
+
+
+def _noise_floor(values, weights):
+    """Least noise variance per coordinate of a segment: exact data leave none to measure."""
+    seen = values[weights > 0]
+    return (OBSERVED_ROUNDING * np.sqrt(np.mean((seen - seen.mean()) ** 2))) ** 2 if seen.size else 0.0
 
 
 def _neighbor_prior(gaps, queries, labels, n_segments):
@@ -181,6 +185,7 @@ def keep_fitting_short_tracks(gaps, given, inliers, segments, bases):
     """
     segmented, weights, values = gaps.kept, gaps.weights, gaps.observed_values
     out = np.where(segmented, inliers, -1)
+    floor = _noise_floor(values, weights)
     unlabeled, too_short = np.zeros(len(out), dtype=bool), np.zeros(len(out), dtype=bool)
     for segment, basis in zip(segments, bases):
         members = segmented & (inliers == segment)
@@ -196,7 +201,7 @@ def keep_fitting_short_tracks(gaps, given, inliers, segments, bases):
         if told.any() and noise > 0:
             worst = float(np.max(energy[told, 0] / noise / dof[told, 0]))
         energy, dof = observed_fit(values[short], weights[short], [basis])
-        labels, short_of_dof = label_on_observed(energy, dof, [noise], per_dof=[worst])
+        labels, short_of_dof = label_on_observed(energy, dof, [noise], floor=floor, per_dof=[worst])
         out[short] = np.where(labels == 0, segment, -1)
         unlabeled[short], too_short[short] = labels < 0, short_of_dof
     _warn_unlabeled(unlabeled[~segmented], too_short[~segmented], len(out), _largest_dim(bases))

@@ -1,6 +1,7 @@
 """RANSAC fitting of each segment's motion subspace; outliers get label -1."""
 
 import warnings
+from functools import partial
 from numbers import Integral, Real
 
 import numpy as np
@@ -10,7 +11,16 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ..base import FittedAttributesMixin
-from ..missing import FITTED_SHARE, gappy_distances, keep_fitting_short_tracks, read_gaps
+from ..missing import (
+    FITTED_SHARE,
+    GappyTrajectories,
+    gappy_distances,
+    keep_fitting_short_tracks,
+    observed_dimension,
+    observed_frames,
+    read_gaps,
+    segmented_tracks,
+)
 from ..subspace import (
     MAX_MOTION_DIM,
     RIGID_DIM,
@@ -26,7 +36,7 @@ from ..utils import (
     validate_rows,
     with_segment_column,
 )
-from ._sampling import best_subspace
+from ._sampling import best_subspace, refit_on_observed
 
 
 class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
@@ -189,6 +199,15 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         -------
         self : object
         """
+        return self._fit(X, y)
+
+    def _fit(self, X, y=None, filled=None):
+        """:meth:`fit`; ``filled``, the rows of ``X`` with their gaps already filled, spares the fill.
+
+        :class:`~skchain.KinematicChainEstimator` passes the fill it has
+        (a part's own, in its second round), so that the gaps are not
+        filled twice and the tracks are judged on what was observed of them.
+        """
         X = validate_rows(self, X, min_samples=2, min_features=2)
         self.segment_source_ = self._segment_source(y)
         if self.segment_source_ == "column":
@@ -205,14 +224,16 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
                 ) from exc
         else:
             labels = check_segment_labels(y, X.shape[0])
-        gappy = None
-        if np.isnan(X).any():
-            # Subspaces are sampled and fitted on the tracks seen long
-            # enough, gaps filled from image neighbors; the others are
-            # judged afterwards on what was seen of them.
-            with stage(type(self).__name__, "filling gaps from image neighbors", self.verbose):
-                gappy = read_gaps(X, dim=self._start_dim(X.shape[1]), share=FITTED_SHARE)
-            given, X = labels, gappy.filled
+        gappy = self._read_gaps(X, filled) if np.isnan(X).any() else None
+        weights = None
+        if gappy is not None:
+            # Subspaces are sampled on the tracks seen long enough, gaps
+            # filled; each winner is refitted to its inliers' observed
+            # entries and every track judged on what was seen of it (a
+            # fill's errors are not noise: on exact tracks they would be
+            # the only residual). The tracks not segmented are judged
+            # afterwards on their observed frames.
+            given, X, weights = labels, gappy.filled, gappy.weights
             labels = np.where(gappy.kept, labels, -1)
         rng = check_random_state(self.random_state)
         self.segments_ = self._fittable_segments(labels, X.shape[1])
@@ -222,7 +243,9 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             members = np.flatnonzero(labels == segment)
             what = f"segment {segment} ({k + 1} of {self.segments_.size}, {members.size} rows)"
             with stage(type(self).__name__, what, self.verbose):
-                basis, inliers, threshold, n_trials = self._fit_segment(X[members], rng)
+                basis, inliers, threshold, n_trials = self._fit_segment(
+                    X[members], rng, None if weights is None else weights[members]
+                )
             self.labels_[members[inliers]] = segment
             self.subspaces_.append(basis)
             dims.append(basis.shape[1])
@@ -337,6 +360,16 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             )
         return "y"
 
+    def _read_gaps(self, X, filled):
+        """The gaps of ``X``: filled from image neighbors, or as ``filled`` has them."""
+        dim = self._start_dim(X.shape[1])
+        if filled is None:
+            with stage(type(self).__name__, "filling gaps from image neighbors", self.verbose):
+                return read_gaps(X, dim=dim, share=FITTED_SHARE)
+        observed = observed_frames(X)
+        kept = segmented_tracks(observed, dim, FITTED_SHARE)
+        return GappyTrajectories(observed, kept, np.where(np.isnan(X), filled, X))
+
     def _start_dim(self, n_features):
         if self.subspace_dim == "auto":
             return min(RIGID_DIM, self.max_subspace_dim, n_features)
@@ -367,9 +400,11 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             )
         return segments[~small]
 
-    def _fit_segment(self, rows, rng):
+    def _fit_segment(self, rows, rng, weights=None):
+        """One segment's subspace, inliers, threshold and trials; ``weights`` 0 where a fill."""
         m = rows.shape[0]
         dim = self._start_dim(rows.shape[1])
+        gappy = weights is not None and not weights.all()
         while True:
             basis, inliers, threshold, n_trials = best_subspace(
                 rows,
@@ -379,12 +414,23 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
                 residual_threshold=self.residual_threshold,
                 stop_probability=self.stop_probability,
             )
+            if gappy:
+                basis, inliers, threshold = refit_on_observed(
+                    rows, weights, inliers, basis, self.residual_threshold
+                )
             if self.subspace_dim != "auto":
                 break
             # Raise the dimension while the inliers show more structure than
-            # noise (a non-rigid part), within what the segment can support.
+            # noise (a non-rigid part), within what the segment can support;
+            # with gaps, structure in what was observed (a fill's errors
+            # would look like structure).
             most = min(self.max_subspace_dim, m - 1)
-            larger = motion_dimension(rows[inliers], min_dim=dim, max_dim=most)
+            dimension = partial(motion_dimension, min_dim=dim, max_dim=most)
+            if gappy:
+                seen, fill = weights[inliers], rows[inliers]
+                larger, _ = observed_dimension(fill, seen, fill, dimension, base_dim=dim)
+            else:
+                larger = dimension(rows[inliers])
             if larger <= dim:
                 break
             dim = larger

@@ -2,8 +2,9 @@
 
 import numpy as np
 
+from ..missing import fit_observed_subspace, gappy_distances
 from ..subspace import distances_to_subspaces, residuals_to_subspace
-from ..utils import RESIDUAL_ROUNDING, blocks, rms_norm
+from ..utils import OBSERVED_ROUNDING, RESIDUAL_ROUNDING, blocks, rms_norm
 
 # An inlier lies within this many typical inlier residuals of its part's
 # subspace. Inlier residuals of Gaussian noise concentrate near their typical
@@ -86,6 +87,38 @@ def best_subspace(rows, dim, rng, *, max_trials, residual_threshold, stop_probab
     else:
         basis = best_basis
     return basis, inliers, threshold, n_trials
+
+
+def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
+    """The winner refitted to its inliers' observed entries; every row judged on its own.
+
+    ``rows`` are complete, their gaps (``weights`` 0) filled. A fill errs
+    by several times the noise, and on exact tracks it is the only residual
+    there is: judged on the filled rows, every track with gaps would lie
+    farther than ``OUTLIER_RESIDUALS`` median residuals of the complete
+    ones. Here the subspace is fitted to the observed entries of the
+    inliers (alternating least squares from their fill) and each row's
+    distance is that of its observed entries
+    (:func:`~skchain.missing.gappy_distances`), the threshold drawn from
+    those distances (``OUTLIER_RESIDUALS`` medians, at least
+    ``OBSERVED_ROUNDING`` of the data's size).
+
+    Returns
+    -------
+    basis : ndarray of shape (n_features, dim)
+    inliers : ndarray of bool, shape (n_rows,)
+    threshold : float
+    """
+    dim = basis.shape[1]
+    if np.count_nonzero(inliers) > dim:
+        basis, _ = fit_observed_subspace(rows[inliers], weights[inliers], rows[inliers], dim)
+    seen = np.where(weights > 0, rows, np.nan)
+    distances = gappy_distances(seen, [basis])[:, 0]
+    if residual_threshold is None:
+        threshold = max(inlier_threshold(distances, 0.0), OBSERVED_ROUNDING * rms_norm(rows))
+    else:
+        threshold = float(residual_threshold)
+    return basis, distances <= threshold, threshold
 
 
 def inlier_threshold(residuals, scale, residual_threshold=None):

@@ -14,6 +14,14 @@ import numpy as np
 # floor on thresholds, and the width of a tie between distances.
 RESIDUAL_ROUNDING = 1e-9
 
+# The same, for residuals measured on a track's observed entries only: they
+# come from ridged solves and alternating fits (skchain.missing), which on
+# exact tracks bottom out near 1e-8 of the data's size, not at rounding. A
+# millionth of it is still far below any tracker's precision (1e-3 px on
+# tracks of 1,000 px): the least noise an estimate from observed entries
+# takes.
+OBSERVED_ROUNDING = 1e-6
+
 # A residual counts as at least this fraction of the rows' size in the
 # log-likelihood of a model score, so that a noise-free fit does not score
 # infinitely well.
