@@ -10,12 +10,16 @@ import os
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from skchain import KinematicChainEstimator, LocalSubspaceClustering, SubspaceRANSAC
 from skchain.cluster import ArticulatedMotionClustering
 from skchain.datasets import make_articulated, make_rigid_motions
+from skchain.metrics import chain_scores, segmentation_error
+from skchain.missing import observed_dimension, read_gaps
+from skchain.subspace import motion_dimension
 
 try:  # the generator's own loss patterns beyond the three drawn here, where it has them
     from skchain.datasets._loss_patterns import MISSING_PATTERNS
@@ -165,3 +169,76 @@ def test_subspace_ransac(case):
 def test_kinematic_chain_estimator(case):
     X, _, n_parts = case
     _only_value_errors(lambda: _segmenter_steps(KinematicChainEstimator(n_parts, random_state=0), X))
+
+
+# Less noise must never cost accuracy: the person with 30% of entries lost,
+# exact, and the same tracks with noise. Fills err by several pixels, and on
+# exact tracks those errors are the only residual there is.
+LOSS_PATTERNS = ("tracks", "random", "klt")
+
+
+def _lost_person(pattern, seed, noise=0.0):
+    scene = make_articulated(
+        "human", noise=0.0, missing_fraction=0.3, missing_pattern=pattern, random_state=seed
+    )
+    X = scene.X + noise * np.random.default_rng(seed).normal(size=scene.X.shape)
+    return X, scene
+
+
+def _too_short(X, dim=4):
+    """Tracks with no more observed coordinates than a subspace has dimensions."""
+    return 2 * np.count_nonzero(~np.isnan(X[:, ::2]), axis=1) <= dim
+
+
+@pytest.mark.parametrize("pattern", LOSS_PATTERNS)
+def test_ransac_keeps_every_exact_track_it_can_tell(pattern):
+    # Judged on filled rows, 20-58 of these 200 true inliers were rejected:
+    # the complete tracks' residuals (0) set the threshold, which every
+    # fill's error exceeds. On what was observed, all fit.
+    for seed in range(2):
+        X, scene = _lost_person(pattern, seed)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            labels = SubspaceRANSAC(random_state=0).fit(X, scene.labels).labels_
+        rejected = labels < 0
+        assert not (rejected & ~_too_short(X)).any()
+        assert np.array_equal(labels[~rejected], scene.labels[~rejected])
+
+
+@pytest.mark.parametrize("pattern", LOSS_PATTERNS)
+def test_ransac_rejects_no_more_exact_tracks_than_noisy_ones(pattern):
+    for seed in range(2):
+        counts = []
+        for noise in (0.0, 1.0):
+            X, scene = _lost_person(pattern, seed, noise)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                counts.append(
+                    np.count_nonzero(SubspaceRANSAC(random_state=0).fit(X, scene.labels).labels_ < 0)
+                )
+        assert counts[0] <= counts[1]
+
+
+def test_observed_dimension_of_an_exact_rigid_part_with_gaps():
+    # The fit of exact tracks leaves only its own precision as residual;
+    # noise of that level on the fills alone read as structure (5-8).
+    X, scene = _lost_person("tracks", 0)
+    gaps = read_gaps(X)
+    dims = [
+        observed_dimension(
+            gaps.filled[members], gaps.weights[members], gaps.filled[members], motion_dimension, base_dim=4
+        )[0]
+        for members in (scene.labels == k for k in range(10))
+    ]
+    assert dims == [4] * 10
+
+
+def test_the_chain_of_the_exact_person_with_klt_losses():
+    # 25.5% misclassified and a wrong chain when the rejector judged the
+    # filled rows; with 1 px of noise 3.0% and the right chain.
+    X, scene = _lost_person("klt", 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        model = KinematicChainEstimator(n_clusters=10, random_state=0).fit(X)
+    assert segmentation_error(scene.labels, model.labels_) <= 0.03
+    assert chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)["exact"] == 1.0
