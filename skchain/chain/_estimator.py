@@ -67,7 +67,10 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
         outliers); cloned. ``None`` uses
         ``SubspaceRANSAC(random_state=random_state)``, or nothing with
         ``segmenter="precomputed"`` (the column arrives with its outliers
-        marked); ``"passthrough"`` keeps every trajectory.
+        marked); ``"passthrough"`` keeps every trajectory. With gaps, a
+        ``SubspaceRANSAC`` gets the trajectories with their ``NaN`` and the
+        estimator's fill, and judges each on what was observed of it; any
+        other rejector is fitted to the filled trajectories.
     threshold : float or "auto", default="auto"
         A float is the paper's rule: the trees span the smallest angles
         and a link's angle must stay below ``threshold`` (radians; the

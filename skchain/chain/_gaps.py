@@ -88,9 +88,10 @@ def refill(values, gaps, labels, start, subspace_dim):
 def readmit(values, gaps, labels, centered, dims_of):
     """Give back to their part the rejected tracks that fit it where they were seen.
 
-    The rejector judged the tracks with their gaps filled; a track filled
-    by the wrong part's model in the first round can look like an outlier
-    although what was observed of it fits a part well. A rejected,
+    The rejector judged the tracks against the first round's segments,
+    filled by the neighbors; a track segmented with the wrong part in the
+    first round can look like an outlier although what was observed of it
+    fits a part well. A rejected,
     long-enough track whose observed entries lie as close to a part's
     subspace (fitted to the refilled ``centered`` tracks) as the part's own
     tracks do, within ``OUTLIER_RMS`` times their root mean square, joins

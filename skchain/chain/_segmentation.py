@@ -50,14 +50,14 @@ def reject_outliers(rejector, X, filled, kept, labels):
 
     ``X`` holds the trajectories with their gaps (``NaN``), ``filled`` the
     same with the gaps filled. A :class:`~skchain.SubspaceRANSAC` is given
-    both, and judges each track on what was observed of it; any other
-    rejector is fitted to the filled rows.
+    both: it samples on the ``kept`` rows' fill (all of them, whatever
+    share of the clip they span) and judges each on what was observed of
+    it. Any other rejector is fitted to the filled rows.
     """
     if rejector is None:
         return labels
     labels = labels.copy()
     if isinstance(rejector, SubspaceRANSAC):
-        rejector._validate_params()
         fitted = rejector._fit(X[kept], labels[kept], filled=filled[kept])
     else:
         fitted = rejector.fit(filled[kept], labels[kept])

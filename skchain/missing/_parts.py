@@ -180,7 +180,9 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
     model have no noise, which lowers the noise floor the test measures,
     and errors of a first fill look like structure. So the part is fitted
     at ``base_dim`` (4, rigid), its fills are given noise of the residual's
-    level, and ``dimension`` (for example
+    level (every entry at least ``OBSERVED_ROUNDING`` of the values' root
+    mean square: exact tracks leave only the fit's precision), and
+    ``dimension`` (for example
     :func:`~skchain.subspace.motion_dimension`) reads the result: structure
     beyond ``base_dim`` in the observed entries still shows, the fills'
     does not.

@@ -105,7 +105,10 @@ def label_short_tracks(gaps, labels, bases, means=None):
 
 
 def _noise_floor(values, weights):
-    """Least noise variance per coordinate of a segment: exact data leave none to measure."""
+    """Least noise variance per coordinate of any segment: exact data leave none to measure.
+
+    ``OBSERVED_ROUNDING`` of the spread of all observed coordinates.
+    """
     seen = values[weights > 0]
     return (OBSERVED_ROUNDING * np.sqrt(np.mean((seen - seen.mean()) ** 2))) ** 2 if seen.size else 0.0
 
@@ -195,8 +198,12 @@ def keep_fitting_short_tracks(gaps, given, inliers, segments, bases):
         energy, dof = observed_fit(values[members], weights[members], [basis])
         told = dof[:, 0] > 0
         noise = segment_noise(energy[:, 0], dof[:, 0]) if told.any() else np.nan
-        # In-sample residuals of a fit of dim directions to m tracks.
-        noise *= np.count_nonzero(members) / max(np.count_nonzero(members) - basis.shape[1], 1)
+        # In-sample residuals: the subspace (n_features x dim numbers) was
+        # fitted to these tracks' observed entries, which takes that many
+        # degrees of freedom from their residuals on top of each track's
+        # own dim coefficients.
+        free = float(dof[told, 0].sum())
+        noise = max(noise * free / max(free - basis.size, 1.0), floor)
         worst = 0.0
         if told.any() and noise > 0:
             worst = float(np.max(energy[told, 0] / noise / dof[told, 0]))

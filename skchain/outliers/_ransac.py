@@ -19,7 +19,6 @@ from ..missing import (
     observed_dimension,
     observed_frames,
     read_gaps,
-    segmented_tracks,
 )
 from ..subspace import (
     MAX_MOTION_DIM,
@@ -48,11 +47,15 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
     trajectories farther from it than ``residual_threshold`` get the label
     -1. Rows are never dropped: ``labels_`` has one entry per row of ``X``.
 
-    Trajectories with ``NaN`` frames (unobserved) are sampled and fitted with
-    their gaps filled from their image neighbors
+    Trajectories with ``NaN`` frames (unobserved) are sampled with their
+    gaps filled from their image neighbors
     (:func:`~skchain.missing.complete_locally`) when their observed frames
-    span at least 40% of the clip, and :meth:`transform` measures them on
-    their observed frames. A track spanning less keeps its segment if its observed frames
+    span at least 40% of the clip; the winner is then refitted to its
+    inliers' observed entries (alternating least squares), and each of
+    those trajectories is judged on what was observed of it, as
+    :meth:`transform` measures it (a fill's error is not noise; the
+    threshold's floor is ``OBSERVED_ROUNDING``, 1e-5 of the data's
+    size). A track spanning less keeps its segment if its observed frames
     fit the segment's subspace, in the segment's noise units, within the
     chi-square bound of its degrees of freedom (``2 * n_observed - dim``)
     or as well as the segment's worst inlier; it is an outlier otherwise,
@@ -180,7 +183,6 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         self.random_state = random_state
         self.verbose = verbose
 
-    @_fit_context(prefer_skip_nested_validation=True)
     def fit(self, X, y=None):
         """Fit each segment's subspace and find the outliers.
 
@@ -201,14 +203,22 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         """
         return self._fit(X, y)
 
+    @_fit_context(prefer_skip_nested_validation=True)
     def _fit(self, X, y=None, filled=None):
         """:meth:`fit`; ``filled``, the rows of ``X`` with their gaps already filled, spares the fill.
 
         :class:`~skchain.KinematicChainEstimator` passes the fill it has
-        (a part's own, in its second round), so that the gaps are not
-        filled twice and the tracks are judged on what was observed of them.
+        (a part's own, in its second round) for the tracks it segmented, so
+        that the gaps are not filled twice: every row is then sampled and
+        judged on what was observed of it, whatever share of the clip it
+        spans (the chain chose the rows).
         """
         X = validate_rows(self, X, min_samples=2, min_features=2)
+        if filled is not None and np.shape(filled) != X.shape:
+            raise ValueError(
+                f"filled has shape {np.shape(filled)}, X {X.shape}: the fill must be X's own rows, "
+                f"with the labels given as y."
+            )
         self.segment_source_ = self._segment_source(y)
         if self.segment_source_ == "column":
             try:
@@ -367,8 +377,7 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             with stage(type(self).__name__, "filling gaps from image neighbors", self.verbose):
                 return read_gaps(X, dim=dim, share=FITTED_SHARE)
         observed = observed_frames(X)
-        kept = segmented_tracks(observed, dim, FITTED_SHARE)
-        return GappyTrajectories(observed, kept, np.where(np.isnan(X), filled, X))
+        return GappyTrajectories(observed, np.ones(len(X), dtype=bool), np.where(np.isnan(X), filled, X))
 
     def _start_dim(self, n_features):
         if self.subspace_dim == "auto":
@@ -404,7 +413,7 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         """One segment's subspace, inliers, threshold and trials; ``weights`` 0 where a fill."""
         m = rows.shape[0]
         dim = self._start_dim(rows.shape[1])
-        gappy = weights is not None and not weights.all()
+        has_gaps = weights is not None and not weights.all()
         while True:
             basis, inliers, threshold, n_trials = best_subspace(
                 rows,
@@ -414,7 +423,7 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
                 residual_threshold=self.residual_threshold,
                 stop_probability=self.stop_probability,
             )
-            if gappy:
+            if has_gaps:
                 basis, inliers, threshold = refit_on_observed(
                     rows, weights, inliers, basis, self.residual_threshold
                 )
@@ -426,9 +435,11 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             # would look like structure).
             most = min(self.max_subspace_dim, m - 1)
             dimension = partial(motion_dimension, min_dim=dim, max_dim=most)
-            if gappy:
-                seen, fill = weights[inliers], rows[inliers]
-                larger, _ = observed_dimension(fill, seen, fill, dimension, base_dim=dim)
+            if has_gaps:
+                inlier_rows, inlier_weights = rows[inliers], weights[inliers]
+                larger, _ = observed_dimension(
+                    inlier_rows, inlier_weights, inlier_rows, dimension, base_dim=dim
+                )
             else:
                 larger = dimension(rows[inliers])
             if larger <= dim:

@@ -16,11 +16,11 @@ RESIDUAL_ROUNDING = 1e-9
 
 # The same, for residuals measured on a track's observed entries only: they
 # come from ridged solves and alternating fits (skchain.missing), which on
-# exact tracks bottom out near 1e-8 of the data's size, not at rounding. A
-# millionth of it is still far below any tracker's precision (1e-3 px on
-# tracks of 1,000 px): the least noise an estimate from observed entries
-# takes.
-OBSERVED_ROUNDING = 1e-6
+# exact tracks stop between 1e-8 and 2e-6 of the data's size in 30 rounds
+# (the person with 30% lost), not at rounding. 1e-5 of it is still far
+# below any tracker's precision (0.01 px on tracks of 1,000 px): the least
+# noise an estimate from observed entries takes.
+OBSERVED_ROUNDING = 1e-5
 
 # A residual counts as at least this fraction of the rows' size in the
 # log-likelihood of a model score, so that a noise-free fit does not score
