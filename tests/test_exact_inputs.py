@@ -197,28 +197,23 @@ def _too_short(X, dim=4):
 
 
 @pytest.mark.parametrize("pattern", LOSS_PATTERNS)
-def test_ransac_keeps_every_exact_track_it_can_tell(pattern):
-    # Judged on filled rows, 20-58 of these 200 true inliers were rejected:
-    # the complete tracks' residuals (0) set the threshold, which every
-    # fill's error exceeds. On what was observed, all fit.
+@pytest.mark.parametrize(
+    "tracks, most_rejected",
+    # Judged on the filled rows, 20-58 of these 200 true tracks were
+    # rejected exact and 9-39 at whole pixels (0.29 px of noise): the
+    # complete tracks' residuals set the threshold, which every fill's
+    # error exceeds. On what was observed, exact ones all fit, and only a
+    # chance few rounded ones may not.
+    [(_lost_person, 0), (_rounded_person, 6)],
+    ids=["exact", "whole pixels"],
+)
+def test_ransac_keeps_the_tracks_it_can_tell(pattern, tracks, most_rejected):
     for seed in range(3):
-        X, scene = _lost_person(pattern, seed)
+        X, scene = tracks(pattern, seed)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             labels = SubspaceRANSAC(random_state=0).fit(X, scene.labels).labels_
-        assert not ((labels < 0) & ~_too_short(X)).any()
-
-
-@pytest.mark.parametrize("pattern", LOSS_PATTERNS)
-def test_ransac_keeps_whole_pixel_tracks(pattern):
-    # Rounding to whole pixels is 0.29 px of noise; judged on the filled
-    # rows, 9-39 of the 200 true tracks were rejected. A chance few may be.
-    for seed in range(3):
-        X, scene = _rounded_person(pattern, seed)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            labels = SubspaceRANSAC(random_state=0).fit(X, scene.labels).labels_
-        assert np.count_nonzero((labels < 0) & ~_too_short(X)) <= 6
+        assert np.count_nonzero((labels < 0) & ~_too_short(X)) <= most_rejected
 
 
 def test_observed_dimension_of_an_exact_rigid_part_with_gaps():
