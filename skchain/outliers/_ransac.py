@@ -314,9 +314,9 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         lies within that segment's ``residual_thresholds_`` of its subspace
         and gets -1 otherwise; on the training rows seen long enough to be
         sampled this reproduces ``labels_`` (a shorter track was judged in
-        ``fit`` by its segment's noise, not by this threshold). Without one (fitted with ``y``), each row takes the
-        segment of its nearest subspace, or -1 when that one is beyond its
-        threshold.
+        ``fit`` by its segment's noise, not by this threshold). Without one
+        (fitted with ``y``), each row takes the segment of its nearest
+        subspace, or -1 when that one is beyond its threshold.
 
         Parameters
         ----------
