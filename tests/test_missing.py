@@ -19,6 +19,7 @@ from skchain.missing import (
     observed_frames,
     read_gaps,
 )
+from skchain.missing import _local as local_module
 
 
 def _fill_error(scene, filled, truth):
@@ -63,6 +64,16 @@ def test_complete_locally_is_exact_on_a_noise_free_rigid_scene():
     assert np.array_equal(filled[~np.isnan(scene.X)], scene.X[~np.isnan(scene.X)])
     # Neighborhoods across links mix two parts: small, not zero, errors.
     assert _fill_error(scene, filled, truth) < 0.02 * scene.extent
+
+
+@pytest.mark.parametrize("block_entries", [1, 7_000, 100_000])
+def test_complete_locally_fills_the_same_in_any_blocks(monkeypatch, block_entries):
+    # Each round refits every track's neighborhood from the previous round's
+    # fill: blocks of rows (down to one row each) must not change a digit.
+    scene = make_articulated("human", noise=1.0, missing_fraction=0.3, missing_pattern="klt", random_state=0)
+    whole = complete_locally(scene.X, scene.observed)
+    monkeypatch.setattr(local_module, "_FILL_BLOCK_ENTRIES", block_entries)
+    assert np.array_equal(complete_locally(scene.X, scene.observed), whole)
 
 
 @pytest.mark.parametrize("bad", [dict(n_neighbors=0), dict(n_neighbors=2.5), dict(n_iter=-1)])

@@ -14,13 +14,19 @@ from numbers import Integral
 
 import numpy as np
 
-from ..utils import NOISE_VARIANCE_FLOOR
+from ..utils import NOISE_VARIANCE_FLOOR, blocks
 
 # Local affine model: a mean and 3 directions (a rigid part's affine hull).
 _AFFINE_DIM = 3
 
 # Two trajectories seen together in fewer frames than this are not compared.
 _MIN_OVERLAP = 4
+
+# Entries of a block of rows' neighborhood temporaries in complete_locally
+# (16 MiB of float64): 10,000 tracks of 100 frames at once would make
+# 256 MB arrays. In such blocks the rounds run twice as fast as in one
+# (they stay nearer the cache), and the loop over blocks costs nothing.
+_FILL_BLOCK_ENTRIES = 2**21
 
 
 def _overlap_factors(points, observed):
@@ -167,17 +173,29 @@ def _hold_nearest(points, observed):
 
 
 def _initial_fill(points, observed, neighbors):
-    """Neighbors' motion, shifted by their mean offset over the common frames."""
-    m = observed[neighbors]  # (P, k, F)
-    both = m & observed[:, None, :]
-    shift = np.sum(np.where(both[..., None], points[:, None] - points[neighbors], 0.0), axis=2)
+    """Neighbors' motion, shifted by their mean offset over the common frames.
+
+    Row by row in blocks: the (P, k, F, 2) temporaries of 10,000 tracks
+    over 100 frames would be 256 MB each, and every row is computed alone.
+    """
+    filled = np.empty_like(points)
+    for rows in blocks(len(points), neighbors.shape[1] * points[0].size, max_entries=_FILL_BLOCK_ENTRIES):
+        filled[rows] = _block_fill(points, observed, neighbors, rows)
+    return filled
+
+
+def _block_fill(points, observed, neighbors, rows):
+    """:func:`_initial_fill` of the tracks ``rows``; their neighbors may be any track."""
+    own, own_observed, near = points[rows], observed[rows], neighbors[rows]
+    m = observed[near]  # (rows, k, F)
+    both = m & own_observed[:, None, :]
+    shift = np.sum(np.where(both[..., None], own[:, None] - points[near], 0.0), axis=2)
     shift /= np.maximum(both.sum(axis=2), 1)[..., None]
-    moved = points[neighbors] + shift[:, :, None]  # (P, k, F, 2)
+    moved = points[near] + shift[:, :, None]  # (rows, k, F, 2)
     seen = m.sum(axis=1)
     guess = np.sum(np.where(m[..., None], moved, 0.0), axis=1) / np.maximum(seen, 1)[..., None]
-    held = _hold_nearest(points, observed)
-    guess = np.where((seen > 0)[..., None], guess, held)
-    return np.where(observed[..., None], points, guess)
+    guess = np.where((seen > 0)[..., None], guess, _hold_nearest(own, own_observed))
+    return np.where(own_observed[..., None], own, guess)
 
 
 def _local_models(local, dim):
@@ -278,27 +296,40 @@ def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
     weights = np.repeat(observed, 2, axis=1).astype(float)
     values = points.reshape(n_tracks, -1)
     dim = min(_AFFINE_DIM, k - 1)
+    # Each round refits every neighborhood to the previous round's fill, in
+    # blocks of rows: a neighborhood's (k, 2F) matrices for all 10,000
+    # tracks of 100 frames would be 256 MB each, and every row is computed
+    # alone.
+    row_blocks = blocks(n_tracks, 2 * k * values.shape[1], max_entries=_FILL_BLOCK_ENTRIES)
     for _ in range(n_iter):
-        mean, energies, directions = _local_models(filled[neighbors], dim)
-        # Probabilistic PCA of the neighbors: a direction's coefficient is
-        # shrunk by how weak it is against the noise left beyond the model,
-        # so a trajectory that does not fit (another part's, near a link)
-        # cannot be extrapolated far along a direction made of noise.
-        variance = energies[:, :dim] / k
-        noise = energies[:, dim] / (k * max(values.shape[1] - dim, 1))
-        # With one neighbor (two tracks in all) there is no direction to fit
-        # (dim 0): the fill is that neighbor's track.
-        floor = NOISE_VARIANCE_FLOOR * variance[:, 0] if dim else 0.0
-        noise = np.maximum(noise, floor) + 1e-300
-        weighted = directions * weights[:, None, :]
-        gram = weighted @ directions.transpose(0, 2, 1)
-        # Neighbors that coincide (exact duplicates, a still scene) have no
-        # spread at all: their directions carry nothing, and the shrinkage
-        # is made total, but finite, so the fill is their mean.
-        shrinkage = np.minimum(noise[:, None] / np.maximum(variance, np.finfo(float).tiny), 1e300)
-        gram += shrinkage[..., None] * np.eye(dim)
-        target = np.einsum("pdc,pc->pd", weighted, values - mean)
-        coefficients = np.linalg.solve(gram, target[..., None])[..., 0]
-        model = mean + np.einsum("pd,pdc->pc", coefficients, directions)
-        filled = np.where(weights > 0, values, model)
+        refilled = np.empty_like(filled)
+        for rows in row_blocks:
+            refilled[rows] = _local_refill(filled, neighbors[rows], values[rows], weights[rows], dim, k)
+        filled = refilled
     return filled
+
+
+def _local_refill(filled, neighbors, values, weights, dim, k):
+    """One round's fill of some tracks from their ``neighbors``' local affine model in ``filled``."""
+    mean, energies, directions = _local_models(filled[neighbors], dim)
+    # Probabilistic PCA of the neighbors: a direction's coefficient is
+    # shrunk by how weak it is against the noise left beyond the model,
+    # so a trajectory that does not fit (another part's, near a link)
+    # cannot be extrapolated far along a direction made of noise.
+    variance = energies[:, :dim] / k
+    noise = energies[:, dim] / (k * max(values.shape[1] - dim, 1))
+    # With one neighbor (two tracks in all) there is no direction to fit
+    # (dim 0): the fill is that neighbor's track.
+    floor = NOISE_VARIANCE_FLOOR * variance[:, 0] if dim else 0.0
+    noise = np.maximum(noise, floor) + 1e-300
+    weighted = directions * weights[:, None, :]
+    gram = weighted @ directions.transpose(0, 2, 1)
+    # Neighbors that coincide (exact duplicates, a still scene) have no
+    # spread at all: their directions carry nothing, and the shrinkage
+    # is made total, but finite, so the fill is their mean.
+    shrinkage = np.minimum(noise[:, None] / np.maximum(variance, np.finfo(float).tiny), 1e300)
+    gram += shrinkage[..., None] * np.eye(dim)
+    target = np.einsum("pdc,pc->pd", weighted, values - mean)
+    coefficients = np.linalg.solve(gram, target[..., None])[..., 0]
+    model = mean + np.einsum("pd,pdc->pc", coefficients, directions)
+    return np.where(weights > 0, values, model)
