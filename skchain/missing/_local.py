@@ -24,7 +24,7 @@ _MIN_OVERLAP = 4
 
 # Entries of a block of rows' neighborhood temporaries in complete_locally
 # (16 MiB of float64): 10,000 tracks of 100 frames at once would make
-# 256 MB arrays. In such blocks the rounds run twice as fast as in one
+# (P, k, F, 2) arrays of 256 MB each. In such blocks the rounds run twice as fast as in one
 # (they stay nearer the cache), and the loop over blocks costs nothing.
 _FILL_BLOCK_ENTRIES = 2**21
 
@@ -173,11 +173,7 @@ def _hold_nearest(points, observed):
 
 
 def _initial_fill(points, observed, neighbors):
-    """Neighbors' motion, shifted by their mean offset over the common frames.
-
-    Row by row in blocks: the (P, k, F, 2) temporaries of 10,000 tracks
-    over 100 frames would be 256 MB each, and every row is computed alone.
-    """
+    """Neighbors' motion, shifted by their mean offset over the common frames (in blocks of rows)."""
     filled = np.empty_like(points)
     for rows in blocks(len(points), neighbors.shape[1] * points[0].size, max_entries=_FILL_BLOCK_ENTRIES):
         filled[rows] = _block_fill(points, observed, neighbors, rows)
@@ -296,10 +292,9 @@ def complete_locally(X, observed, *, n_neighbors=16, n_iter=5):
     weights = np.repeat(observed, 2, axis=1).astype(float)
     values = points.reshape(n_tracks, -1)
     dim = min(_AFFINE_DIM, k - 1)
-    # Each round refits every neighborhood to the previous round's fill, in
-    # blocks of rows: a neighborhood's (k, 2F) matrices for all 10,000
-    # tracks of 100 frames would be 256 MB each, and every row is computed
-    # alone.
+    # Each round refits every neighborhood to the previous round's fill,
+    # each row on its own, so blocks of rows (_FILL_BLOCK_ENTRIES) give the
+    # same fill.
     row_blocks = blocks(n_tracks, 2 * k * values.shape[1], max_entries=_FILL_BLOCK_ENTRIES)
     for _ in range(n_iter):
         refilled = np.empty_like(filled)

@@ -114,20 +114,18 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
         basis, _ = fit_observed_subspace(rows[inliers], weights[inliers], rows[inliers], dim)
     seen = np.where(weights > 0, rows, np.nan)
     distances = gappy_distances(seen, [basis])[:, 0]
-    if residual_threshold is None:
-        threshold = max(inlier_threshold(distances, 0.0), OBSERVED_ROUNDING * rms_norm(rows))
-    else:
-        threshold = float(residual_threshold)
+    threshold = inlier_threshold(distances, rms_norm(rows), residual_threshold, rounding=OBSERVED_ROUNDING)
     return basis, distances <= threshold, threshold
 
 
-def inlier_threshold(residuals, scale, residual_threshold=None):
-    """The given threshold, or ``OUTLIER_RESIDUALS`` median residuals above rounding."""
+def inlier_threshold(residuals, scale, residual_threshold=None, *, rounding=RESIDUAL_ROUNDING):
+    """The given threshold, or ``OUTLIER_RESIDUALS`` median residuals above ``rounding * scale``."""
     if residual_threshold is not None:
         return float(residual_threshold)
-    # Noise-free data: residuals are rounding errors, and so would be a
-    # threshold drawn from them alone.
-    return float(max(OUTLIER_RESIDUALS * np.median(residuals), RESIDUAL_ROUNDING * scale))
+    # Noise-free data: residuals are rounding errors (or, measured on
+    # observed entries, the fit's precision), and so would be a threshold
+    # drawn from them alone.
+    return float(max(OUTLIER_RESIDUALS * np.median(residuals), rounding * scale))
 
 
 def _trial_distances(rows, bases):
