@@ -483,13 +483,34 @@ def test_local_models_are_the_neighborhoods_principal_directions():
 
 
 def test_weighted_grams_are_the_per_row_gram_matrices():
-    from skchain.missing._parts import _weighted_grams
+    from skchain.missing._batched import weighted_grams
 
     rng = np.random.default_rng(0)
     weights = (rng.uniform(size=(30, 40)) > 0.3).astype(float)
     vectors = rng.normal(size=(40, 5))
-    expected = np.einsum("nf,fd,fe->nde", weights, vectors, vectors)
-    np.testing.assert_allclose(_weighted_grams(weights, vectors), expected, atol=1e-12)
+    expected = np.einsum("nf,fd,fe->den", weights, vectors, vectors)
+    np.testing.assert_allclose(weighted_grams(weights, vectors), expected, atol=1e-12)
+
+
+def test_ridged_solve_matches_numpy_on_a_stack_of_small_systems():
+    from skchain.missing._batched import RIDGE, ridged_solve
+
+    rng = np.random.default_rng(0)
+    factors = rng.normal(size=(500, 9, 6))
+    grams = factors.transpose(0, 2, 1) @ factors  # (n, 6, 6), some nearly singular
+    grams[:5] = np.outer(factors[0, 0], factors[0, 0])  # rank one: only the ridge makes them solvable
+    targets = rng.normal(size=(500, 6))
+    ridge = RIDGE * np.trace(grams, axis1=1, axis2=2)[:, None, None] + np.finfo(float).tiny
+    ridged = grams + ridge * np.eye(6)
+    solutions, inverses = ridged_solve(grams.transpose(1, 2, 0), targets)
+    expected = np.linalg.solve(ridged[5:], targets[5:, :, None])[..., 0]
+    inverses = inverses.transpose(2, 0, 1)
+    np.testing.assert_allclose(inverses[5:], np.linalg.inv(ridged[5:]), rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(solutions[5:], expected, rtol=1e-8)
+    # The ridged rank-one systems are solved, not left as inf or NaN.
+    assert np.isfinite(solutions).all()
+    back = np.einsum("nij,nj->ni", ridged[:5], solutions[:5])
+    np.testing.assert_allclose(back, targets[:5], rtol=1e-4, atol=1e-4)
 
 
 def _born_late(X, seen, rows):

@@ -15,7 +15,7 @@ every subspace exactly and cannot be told.
 import numpy as np
 from scipy.stats import chi2
 
-from ._parts import _solve, _weighted_grams
+from ._batched import ridged_solve, weighted_grams
 
 # Quantile of the chi-square law a track's residual must stay below to fit
 # a segment: one track in a thousand of the segment's own would be refused.
@@ -70,7 +70,7 @@ def observed_fit(rows, weights, bases, means=None):
         if basis.shape[1] == 0:
             energy[:, k] = np.sum(values**2, axis=1)
             continue
-        coefficients = _solve(_weighted_grams(weights, basis), (weights * values) @ basis)
+        coefficients = ridged_solve(weighted_grams(weights, basis), (weights * values) @ basis)[0]
         residual = weights * (values - coefficients @ basis.T)
         energy[:, k] = np.sum(residual**2, axis=1)
     return energy, dof

@@ -23,40 +23,11 @@ import numpy as np
 
 from ..subspace import gram_basis
 from ..utils import OBSERVED_ROUNDING
-
-# Relative ridge of every solve and inverse: a Gram matrix that is singular
-# (a row seen in fewer coordinates than the subspace has dimensions, exact
-# data with no noise to regularize the prior) stays invertible, and the
-# ridge is far below any value the data determine.
-_RIDGE = 1e-10
+from ._batched import ridged, ridged_solve, weighted_grams
 
 # Rounding floor of the residual noise, relative to the values' mean square:
 # exact data have no noise, and a prior weighted by zero noise vanishes.
 _NOISE_FLOOR = 1e-20
-
-
-def _ridged(gram):
-    """``gram`` plus a ridge relative to its trace (batched)."""
-    dim = gram.shape[-1]
-    ridge = _RIDGE * np.trace(gram, axis1=-2, axis2=-1)[..., None, None] + np.finfo(float).tiny
-    return gram + ridge * np.eye(dim)
-
-
-def _weighted_grams(weights, vectors):
-    """``sum_f weights[n, f] * outer(vectors[f], vectors[f])`` for every ``n``, as one product.
-
-    The Gram matrices of a weighted least-squares fit per row, batched: a
-    matrix product with the vectors' outer products (n x f times f x d^2)
-    instead of a three-operand einsum, which loops in C without BLAS.
-    """
-    dim = vectors.shape[1]
-    outer = (vectors[:, :, None] * vectors[:, None, :]).reshape(len(vectors), dim * dim)
-    return (weights @ outer).reshape(len(weights), dim, dim)
-
-
-def _solve(gram, target):
-    """Batched symmetric solves with a relative ridge against rank deficiency."""
-    return np.linalg.solve(_ridged(gram), target[..., None])[..., 0]
 
 
 def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
@@ -102,6 +73,7 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
         basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
     values = np.where(weights > 0, rows, 0.0)
     weighted_values = weights * values
+    n_observed = weights.sum()
     # Frames (features) seen by too few rows keep the starting fill's motion.
     determined = weights.sum(axis=0) > dim
     coefficients = start @ basis
@@ -109,22 +81,25 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     # round adds back what shrinking took away (the posterior covariance, as
     # EM does), or the prior would tighten round after round.
     uncertainty = np.zeros((dim, dim))
-    noise_floor = _NOISE_FLOOR * float(np.sum(values**2)) / max(weights.sum(), 1.0)
+    noise_floor = _NOISE_FLOOR * float(np.sum(values**2)) / max(n_observed, 1.0)
+    free = max(n_observed - dim * (rows.shape[0] + rows.shape[1]), 1.0)
+    residual = np.empty_like(values)
     for _ in range(n_iter):
-        residual = weights * (values - coefficients @ basis.T)
-        noise = np.sum(residual**2) / max(weights.sum() - dim * (rows.shape[0] + rows.shape[1]), 1.0)
-        noise = max(noise, noise_floor)
+        np.matmul(coefficients, basis.T, out=residual)
+        np.subtract(values, residual, out=residual)
+        residual *= weights
+        noise = max(np.sum(residual**2) / free, noise_floor)
         mean = coefficients.mean(axis=0)
         deviations = coefficients - mean
         spread = deviations.T @ deviations / len(rows) + uncertainty
-        precision = noise * np.linalg.inv(_ridged(spread))
-        gram = _weighted_grams(weights, basis) + precision
+        precision = noise * np.linalg.inv(ridged(spread[:, :, None])[:, :, 0])
+        gram = weighted_grams(weights, basis) + precision[:, :, None]
         target = weighted_values @ basis + precision @ mean
-        coefficients = _solve(gram, target)
-        uncertainty = noise * np.mean(np.linalg.inv(_ridged(gram)), axis=0)
-        gram_b = _weighted_grams(weights.T, coefficients)
+        coefficients, inverses = ridged_solve(gram, target)
+        uncertainty = noise * np.mean(inverses, axis=2)
+        gram_b = weighted_grams(weights.T, coefficients)
         target_b = weighted_values.T @ coefficients
-        basis = np.where(determined[:, None], _solve(gram_b, target_b), basis)
+        basis = np.where(determined[:, None], ridged_solve(gram_b, target_b)[0], basis)
         # Re-orthonormalize, carrying the coefficients along.
         q, r = np.linalg.qr(basis)
         basis, coefficients = q, coefficients @ r.T
