@@ -148,7 +148,7 @@ def complete_by_parts(X, observed, labels, start, dims):
     return completed
 
 
-def observed_dimension(rows, weights, start, dimension, *, base_dim, random_state=0):
+def observed_dimension(rows, weights, start, dimension, *, base_dim, random_state=0, fitted=None):
     """A part's motion dimension read from its observed entries.
 
     A rank test on filled-in rows is fooled both ways: fills that lie on a
@@ -171,6 +171,9 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
         Dimension of the first fit.
     random_state : int, default=0
         Seed of the noise put on the fills (the result is deterministic).
+    fitted : tuple of ndarray, default=None
+        ``fit_observed_subspace(rows, weights, start, base_dim)``'s basis
+        and completion, when the caller has them already.
 
     Returns
     -------
@@ -178,7 +181,9 @@ def observed_dimension(rows, weights, start, dimension, *, base_dim, random_stat
     completed : ndarray of shape (n_rows, n_features)
         The fit at ``base_dim``, the part's refill when ``dim == base_dim``.
     """
-    basis, completed = fit_observed_subspace(rows, weights, start, base_dim)
+    if fitted is None:
+        fitted = fit_observed_subspace(rows, weights, start, base_dim)
+    basis, completed = fitted
     observed = weights > 0
     residual = (completed - (completed @ basis) @ basis.T)[observed]
     dof = max(observed.sum() - base_dim * sum(rows.shape), 1)

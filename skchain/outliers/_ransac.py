@@ -425,9 +425,12 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
                 stop_probability=self.stop_probability,
             )
             if has_gaps:
-                basis, inliers, threshold = refit_on_observed(
-                    rows, weights, inliers, basis, self.residual_threshold
+                winners = inliers
+                basis, inliers, threshold, refit = refit_on_observed(
+                    rows, weights, winners, basis, self.residual_threshold
                 )
+                if not np.array_equal(winners, inliers):
+                    refit = None  # fitted to other rows than the inliers now
             if self.subspace_dim != "auto":
                 break
             # Raise the dimension while the inliers show more structure than
@@ -439,7 +442,7 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
             if has_gaps:
                 inlier_rows, inlier_weights = rows[inliers], weights[inliers]
                 larger, _ = observed_dimension(
-                    inlier_rows, inlier_weights, inlier_rows, dimension, base_dim=dim
+                    inlier_rows, inlier_weights, inlier_rows, dimension, base_dim=dim, fitted=refit
                 )
             else:
                 larger = dimension(rows[inliers])

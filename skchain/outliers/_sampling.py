@@ -108,14 +108,20 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     basis : ndarray of shape (n_features, dim)
     inliers : ndarray of bool, shape (n_rows,)
     threshold : float
+    fitted : tuple or None
+        The refit, ``fit_observed_subspace``'s basis and completion of
+        ``rows[inliers]`` for the inliers *given*, when they set it (more
+        of them than ``dim``); None otherwise.
     """
     dim = basis.shape[1]
+    fitted = None
     if np.count_nonzero(inliers) > dim:
-        basis, _ = fit_observed_subspace(rows[inliers], weights[inliers], rows[inliers], dim)
+        fitted = fit_observed_subspace(rows[inliers], weights[inliers], rows[inliers], dim)
+        basis = fitted[0]
     seen = np.where(weights > 0, rows, np.nan)
     distances = gappy_distances(seen, [basis])[:, 0]
     threshold = inlier_threshold(distances, rms_norm(rows), residual_threshold, rounding=OBSERVED_ROUNDING)
-    return basis, distances <= threshold, threshold
+    return basis, distances <= threshold, threshold, fitted
 
 
 def inlier_threshold(residuals, scale, residual_threshold=None, *, rounding=RESIDUAL_ROUNDING):
