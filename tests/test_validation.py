@@ -90,6 +90,21 @@ def test_trajectories_that_never_move_warn(arm):
     assert len(model.chains_) >= 1
 
 
+def test_identical_still_tracks_warn_once_each_and_nothing_divides_by_zero():
+    # Every track the same still point: no motion, no noise, nothing to divide by.
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model = KinematicChainEstimator(random_state=0).fit(np.ones((20, 8)))
+    messages = [str(w.message) for w in caught]
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)], messages
+    assert sum("never move" in m for m in messages) == 1
+    assert sum("duplicate trajectories" in m for m in messages) == 1
+    link = next(iter(model.chains_[0].edges.values()))
+    assert np.isfinite(link["position"]).all() and link["angle"] == 0.0
+
+
 def test_duplicate_trajectories_warn(arm):
     X = np.vstack([arm.X, arm.X[:10]])
     model = _fit_warns(ArticulatedMotionClustering(5, random_state=0), X, "10 duplicate trajectories")

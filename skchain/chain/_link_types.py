@@ -201,5 +201,7 @@ def sharing_cost(rows_a, rows_b, basis_a, basis_b, index, observed_shares=(1.0, 
         1,
     )
     mean_square = (np.sum(rows_a**2) + np.sum(rows_b**2)) / n_entries
-    sigma2 = max(residual / free, AXIS_STATISTIC_NOISE_FLOOR * mean_square)
+    # Tracks that never move leave no noise and no energy: sharing costs
+    # nothing (0), not 0 / 0.
+    sigma2 = max(residual / free, AXIS_STATISTIC_NOISE_FLOOR * mean_square, np.finfo(float).tiny)
     return float(energy * np.sin(theta / 2) ** 2 / (sigma2 * max(n_features - dim, 1)))

@@ -58,7 +58,10 @@ def link_position(rows_a, rows_b, subspace_dim_a, subspace_dim_b, link_type):
     u, s, vt = np.linalg.svd(system, full_matrices=False)
     # An axis leaves one direction undetermined: solve without it.
     keep = s.size - 1 if link_type == "axis" else s.size
-    coef = vt[:keep].T @ ((u[:, :keep].T @ (mean_b - mean_a)) / s[:keep])
+    # Parts that never move have no directions (zero singular values): a
+    # direction of nothing is left out of the solve instead of dividing by 0.
+    usable = s[:keep] > np.finfo(float).eps * max(s.max(initial=0.0), np.finfo(float).tiny)
+    coef = vt[:keep][usable].T @ ((u[:, :keep][:, usable].T @ (mean_b - mean_a)) / s[:keep][usable])
     n_a = dirs_a.shape[1]
     # The two sides agree up to noise; their average is the estimate.
     point = 0.5 * (mean_a + dirs_a @ coef[:n_a] + mean_b + dirs_b @ coef[n_a:])
