@@ -27,7 +27,7 @@ note), ``--fill-neighbors 16 12 24`` gives the chain several first fills there
 (one fit per fill), ``--skip-synthetic`` leaves that section out, and ``--cost`` times
 :class:`~skchain.LocalSubspaceClustering` with 30% of the entries lost
 against the complete scene, on 1,000 and on 10,000 tracks, with the peak
-memory that Python allocated (``tracemalloc``), then
+memory that Python allocated (``tracemalloc``, in a second, untimed fit), then
 :class:`~skchain.KinematicChainEstimator` on the person the same way (tracks
 lost and found, and KLT-like losses; with three first fills on 1,000).
 
@@ -303,13 +303,26 @@ def _lose_entries(X, fraction, rng):
     return X
 
 
-def _timed_fit(model, X):
-    tracemalloc.start()
+def _fit_seconds(model, X):
     start = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         model.fit(X)
-    seconds = time.perf_counter() - start
+    return time.perf_counter() - start
+
+
+def _timed_fit(model, X, *, memory=True):
+    """Seconds of one fit and, with ``memory``, the peak Python allocated in a second one.
+
+    ``tracemalloc`` slows every allocation, the gappy fits' many small ones
+    the most (on 1,000 tracks it doubles their time), so the time is taken
+    without it and the peak in a fit of its own.
+    """
+    seconds = _fit_seconds(model, X)
+    if not memory:
+        return seconds, None
+    tracemalloc.start()
+    _fit_seconds(model, X)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     return seconds, peak
@@ -324,7 +337,7 @@ def cost(sizes=(1_000, 10_000), fraction=0.3):
     for n_tracks in sizes:
         X, labels = make_rigid_motions(10, n_points=n_tracks // 10, n_frames=30, noise=1.0, random_state=0)
         gappy = _lose_entries(X, fraction, np.random.default_rng(0))
-        complete_seconds, _ = _timed_fit(LocalSubspaceClustering(10, random_state=0), X)
+        complete_seconds, _ = _timed_fit(LocalSubspaceClustering(10, random_state=0), X, memory=False)
         model = LocalSubspaceClustering(10, random_state=0)
         seconds, peak = _timed_fit(model, gappy)
         error = segmentation_error(labels, model.labels_)
@@ -350,7 +363,8 @@ def chain_cost(sizes=(1_000, 10_000), fraction=0.3, patterns=("tracks", "klt")):
             scene = {"n_points": n_tracks // 10, "n_frames": 100, "noise": 1.0, "random_state": 0}
             complete = make_articulated("human", **scene).X
             gappy = make_articulated("human", missing_fraction=fraction, missing_pattern=pattern, **scene).X
-            complete_seconds, _ = _timed_fit(KinematicChainEstimator(10, random_state=0), complete)
+            reference = KinematicChainEstimator(10, random_state=0)
+            complete_seconds, _ = _timed_fit(reference, complete, memory=False)
             cells, peaks = [], []
             for fills in (16, (16, 12, 24)) if n_tracks <= 1_000 else (16,):
                 model = KinematicChainEstimator(10, fill_neighbors=fills, random_state=0)
