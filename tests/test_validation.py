@@ -105,6 +105,19 @@ def test_identical_still_tracks_warn_once_each_and_nothing_divides_by_zero():
     assert np.isfinite(link["position"]).all() and link["angle"] == 0.0
 
 
+def test_still_tracks_with_gaps_warn_once_though_both_segmentations_see_them():
+    import warnings
+
+    from skchain.datasets import make_articulated
+
+    X = make_articulated("arm", noise=0.5, missing_fraction=0.2, random_state=0).X
+    X[:10] = np.tile(np.nanmean(X[:10].reshape(10, -1, 2), axis=1), X.shape[1] // 2)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        KinematicChainEstimator(5, random_state=0).fit(X)
+    assert sum("10 of 100 trajectories never move" in str(w.message) for w in caught) == 1
+
+
 def test_duplicate_trajectories_warn(arm):
     X = np.vstack([arm.X, arm.X[:10]])
     model = _fit_warns(ArticulatedMotionClustering(5, random_state=0), X, "10 duplicate trajectories")

@@ -6,9 +6,11 @@ import warnings
 def fit_best(fit_one, options, cost):
     """The option and fit of ``fit_one(option)`` with the lowest ``cost(fit)``.
 
-    Each fit's warnings are held back and only the winner's are shown, so
-    the caller sees the warnings of the fit it gets. A single option is
-    fitted directly, its warnings shown as they come.
+    Each fit's warnings are held back and only the winner's are shown,
+    each distinct one once (the steps of one fit, such as the chain's two
+    segmentations with gaps, can give the same warning twice), so the
+    caller sees the warnings of the fit it gets. A fit that raises shows
+    its warnings before the error.
 
     Parameters
     ----------
@@ -24,17 +26,35 @@ def fit_best(fit_one, options, cost):
     option : object
     fit : object
     """
-    if len(options) == 1:
-        return options[0], fit_one(options[0])
     best = None
     for option in options:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            fit = fit_one(option)
+        fit, caught = _holding_warnings(fit_one, option)
         score = cost(fit)
         if best is None or score < best[0]:
             best = (score, option, fit, caught)
     _, option, fit, caught = best
-    for record in caught:
-        warnings.warn_explicit(record.message, record.category, record.filename, record.lineno)
+    _show_once(caught)
     return option, fit
+
+
+def _holding_warnings(fit_one, option):
+    """``fit_one(option)`` and the warnings it gave, held back (shown at once if it raises)."""
+    caught = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            fit = fit_one(option)
+    except Exception:
+        _show_once(caught)
+        raise
+    return fit, caught
+
+
+def _show_once(records):
+    """Warn each distinct (category, message) of ``records`` once, in order."""
+    shown = set()
+    for record in records:
+        key = (record.category, str(record.message))
+        if key not in shown:
+            shown.add(key)
+            warnings.warn_explicit(record.message, record.category, record.filename, record.lineno)

@@ -37,9 +37,7 @@ def segment(segmenter, gaps, column):
     (:func:`~skchain.missing.read_gaps`). ``segmenter`` None reads the
     labels from ``column``.
     """
-    if not isinstance(segmenter, ArticulatedMotionClustering):
-        # That segmenter warns of them itself, and once is enough.
-        warn_degenerate_trajectories(gaps.filled[gaps.kept])
+    warn_degenerate_trajectories(gaps.filled[gaps.kept])
     if segmenter is None:
         return np.where(gaps.kept, column, OUTLIER)
     labels = np.full(len(gaps.kept), OUTLIER)
