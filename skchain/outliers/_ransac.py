@@ -425,12 +425,9 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
                 stop_probability=self.stop_probability,
             )
             if has_gaps:
-                winners = inliers
                 basis, inliers, threshold, refit = refit_on_observed(
-                    rows, weights, winners, basis, self.residual_threshold
+                    rows, weights, inliers, basis, self.residual_threshold
                 )
-                if not np.array_equal(winners, inliers):
-                    refit = None  # fitted to other rows than the inliers now
             if self.subspace_dim != "auto":
                 break
             # Raise the dimension while the inliers show more structure than

@@ -109,9 +109,9 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     inliers : ndarray of bool, shape (n_rows,)
     threshold : float
     fitted : tuple or None
-        The refit, ``fit_observed_subspace``'s basis and completion of
-        ``rows[inliers]`` for the inliers *given*, when they set it (more
-        of them than ``dim``); None otherwise.
+        The refit, ``fit_observed_subspace``'s basis and completion of the
+        returned inliers' rows, when it was fitted to exactly those rows;
+        None otherwise.
     """
     dim = basis.shape[1]
     fitted = None
@@ -121,7 +121,10 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     seen = np.where(weights > 0, rows, np.nan)
     distances = gappy_distances(seen, [basis])[:, 0]
     threshold = inlier_threshold(distances, rms_norm(rows), residual_threshold, rounding=OBSERVED_ROUNDING)
-    return basis, distances <= threshold, threshold, fitted
+    judged = distances <= threshold
+    if not np.array_equal(judged, inliers):
+        fitted = None
+    return basis, judged, threshold, fitted
 
 
 def inlier_threshold(residuals, scale, residual_threshold=None, *, rounding=RESIDUAL_ROUNDING):
