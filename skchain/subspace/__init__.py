@@ -15,6 +15,7 @@ from ._distance import (
     nearest_within,
     residuals_to_subspace,
 )
+from ._leave_one_out import LOO_MAX_ROWS, LOO_ROUNDING, leave_one_out_residuals
 from ._rank import (
     MAX_MOTION_DIM,
     RANK_METHODS,

@@ -2,13 +2,14 @@
 
 import numpy as np
 
-from ...subspace import distances_to_subspaces, gram_basis, residuals_to_subspace, subspace_basis
-from ._leave_one_out import leave_one_out_residuals
-
-# Segments larger than this skip the leave-one-out residual: one row among
-# so many cannot turn a direction of the fit towards itself, and the exact
-# downdate costs O(rows * features * dim) per bisection step.
-_LOO_MAX_ROWS = 200
+from ...subspace import (
+    LOO_MAX_ROWS,
+    distances_to_subspaces,
+    gram_basis,
+    leave_one_out_residuals,
+    residuals_to_subspace,
+    subspace_basis,
+)
 
 # A segment with more than this many times as many rows as columns gets
 # its basis and residual from the Gram matrix of its columns.
@@ -32,7 +33,7 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
                 continue
             basis = segment_basis(X[members], dim)
             distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
-            if leave_one_out and members.size <= _LOO_MAX_ROWS:
+            if leave_one_out and members.size <= LOO_MAX_ROWS:
                 distances[members, k] = leave_one_out_residuals(X[members], dim)
         new = distances.argmin(axis=1)
         new = reseed_starved(X, new, distances, n_clusters, dim)

@@ -2,6 +2,18 @@
 
 import numpy as np
 
+# Segments larger than this skip the leave-one-out residual (its users take
+# the plain one): one row among so many cannot turn a direction of the fit
+# towards itself, and the exact downdate costs O(rows * features * dim) per
+# bisection step.
+LOO_MAX_ROWS = 200
+
+# The residuals come from a difference of squared norms, ||x||^2 minus what
+# the fit of the others projects: below about sqrt(eps) of a row's norm they
+# are rounding (measured up to 9e-8 of it on exact rows), where the plain
+# residual is accurate to eps. Smaller ones are none.
+LOO_ROUNDING = 1e-6
+
 # A row's share of a direction below this fraction of its energy is none
 # (that direction is deflated); bisection steps per root of the secular
 # equation (each halves the bracket).
