@@ -122,23 +122,35 @@ def test_nested_parameters_reach_grid_search(person):
     assert search.best_params_["segmenter__n_neighbors"] in (6, 10)
     scores = search.cv_results_["mean_test_score"]
     assert np.all(np.isfinite(scores)) and scores[0] != scores[1]
-    # The fits agree, so do the held-out chains: same segments, same chain
-    # scores on the test folds, for the Pipeline and the meta-estimator.
+    # On every training fold the Pipeline and the meta-estimator fit the
+    # same segments and the same chain. Their held-out chain scores need
+    # not agree: the Pipeline labels new rows by the rejector's thresholds,
+    # the meta-estimator by its parts' member radii.
     from skchain.metrics import make_chain_scorer
 
     exact = make_chain_scorer(person.chains, "f1")
-    by_meta = GridSearchCV(
-        meta, {"segmenter__n_neighbors": [6, 10]}, scoring=exact, cv=KFold(2, shuffle=True, random_state=0)
-    ).fit(person.X, person.labels)
-    by_pipe = GridSearchCV(
-        _paper_pipeline().set_params(reject__segments="column"),
-        {"segment__n_neighbors": [6, 10]},
-        scoring=exact,
-        cv=KFold(2, shuffle=True, random_state=0),
-    ).fit(person.X, person.labels)
-    np.testing.assert_allclose(
-        by_pipe.cv_results_["split0_test_score"], by_meta.cv_results_["split0_test_score"]
-    )
+    folds = KFold(2, shuffle=True, random_state=0)
+    for n_neighbors in (6, 10):
+        for train, _ in folds.split(person.X):
+            by_meta = clone(meta).set_params(segmenter__n_neighbors=n_neighbors).fit(person.X[train])
+            by_pipe = (
+                _paper_pipeline()
+                .set_params(reject__segments="column", segment__n_neighbors=n_neighbors)
+                .fit(person.X[train], person.labels[train])
+            )
+            np.testing.assert_array_equal(by_pipe[-1].labels_, by_meta.labels_)
+            assert _chain_summary(by_pipe[-1]) == _chain_summary(by_meta)
+    for search in (
+        GridSearchCV(meta, {"segmenter__n_neighbors": [6, 10]}, scoring=exact, cv=folds),
+        GridSearchCV(
+            _paper_pipeline().set_params(reject__segments="column"),
+            {"segment__n_neighbors": [6, 10]},
+            scoring=exact,
+            cv=folds,
+        ),
+    ):
+        scores = search.fit(person.X, person.labels).cv_results_["mean_test_score"]
+        assert np.all((scores >= 0) & (scores <= 1))
 
 
 def test_preprocessing_steps_compose(person):

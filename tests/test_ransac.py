@@ -141,3 +141,96 @@ def test_trial_distances_are_exact_for_tiny_residuals_in_any_block_size(monkeypa
     np.testing.assert_array_equal(_trial_distances(rows, bases), at_once)
     off = near - (near @ bases[0]) @ bases[0].T
     np.testing.assert_allclose(expected[0, -3:], np.linalg.norm(off, axis=1), rtol=1e-3)
+
+
+def _chi_distances(rng, n_rows, dof, scale=1.0):
+    return scale * np.sqrt(rng.chisquare(dof, n_rows))
+
+
+def test_the_threshold_on_gaussian_noise_is_two_and_a_half_medians():
+    from skchain.outliers._sampling import OUTLIER_RESIDUALS, inlier_threshold
+
+    rng = np.random.default_rng(0)
+    for n_rows, dof in [(8, 8), (20, 56), (200, 116), (40, 796)]:
+        residuals = _chi_distances(rng, n_rows, dof)
+        expected = OUTLIER_RESIDUALS * np.median(residuals)
+        assert inlier_threshold(residuals, 1.0) == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_threshold_widens_with_the_spread_of_real_trackers_errors():
+    from skchain.outliers._sampling import OUTLIER_RESIDUALS, OUTLIER_SPREAD, inlier_threshold
+
+    rng = np.random.default_rng(0)
+    # Each track with its own noise level, spread as real tracks' are.
+    residuals = _chi_distances(rng, 200, 56) * np.exp(0.5 * rng.standard_normal(200))
+    threshold = inlier_threshold(residuals, 1.0)
+    median = np.median(residuals)
+    assert threshold > 2 * OUTLIER_RESIDUALS * median
+    assert np.mean(residuals > threshold) < 0.01
+    # Read from the lower half: outliers far above do not move it.
+    with_outliers = np.concatenate([residuals, 1e3 * median * np.ones(20)])
+    assert inlier_threshold(with_outliers, 1.0) < 1.5 * threshold
+    assert OUTLIER_SPREAD > 0
+
+
+def test_noise_free_residuals_keep_the_rounding_floor():
+    from skchain.outliers._sampling import inlier_threshold
+
+    rng = np.random.default_rng(0)
+    # Rounding errors spread over decades; their spread is not noise.
+    residuals = 10.0 ** rng.uniform(-16, -12, 50)
+    assert inlier_threshold(residuals, 1.0, rounding=1e-9) == 1e-9
+    assert inlier_threshold(np.zeros(10), 2.0, rounding=1e-9) == 2e-9
+
+
+def test_tracks_of_uneven_noise_are_kept_and_outliers_still_found():
+    # Real trackers' errors differ from track to track: 2.5 medians of a
+    # segment's residuals alone, judged on the fit to all inliers, cut 3.6%
+    # of such tracks here (8 scenes) and found 86% of the outliers.
+    kept, found = [], []
+    for seed in range(8):
+        scene = make_articulated("arm", noise=0.0, outlier_fraction=0.1, random_state=seed)
+        rng = np.random.default_rng(seed)
+        out = scene.labels < 0
+        sigma = np.exp(0.7 * rng.standard_normal(len(scene.X)))
+        X = scene.X + np.where(out, 0.0, sigma)[:, None] * rng.standard_normal(scene.X.shape)
+        y = _segmentation_with_outliers_assigned(scene, seed)
+        ransac = SubspaceRANSAC(random_state=0).fit(X, y)
+        kept.append(np.mean(ransac.labels_[~out] == scene.labels[~out]))
+        found.append(np.mean(ransac.labels_[out] == -1))
+    assert np.mean(kept) >= 0.99
+    assert np.mean(found) >= 0.85
+
+
+def test_real_tracks_of_hopkins_articulated_sequences_are_kept(hopkins_path):
+    from skchain.datasets import load_hopkins_sequence
+
+    # Hopkins 155's tracks were cleaned of gross outliers: given the true
+    # groups, few should be rejected. 2.5 medians alone rejected 10-21% of
+    # these six (13% on average); the spread-aware threshold 2-10% (6%).
+    rejected = []
+    for name in ["arm", "articulated", "head", "people2", "two_cranes", "dancing"]:
+        seq = load_hopkins_sequence(hopkins_path / name)
+        ransac = SubspaceRANSAC(random_state=0).fit(seq.X, seq.labels)
+        rejected.append(np.mean(ransac.labels_ == -1))
+    assert max(rejected) <= 0.12
+    assert np.mean(rejected) <= 0.08
+
+
+def test_an_outlier_let_into_the_fit_does_not_hide_in_its_own_direction():
+    from skchain.outliers._sampling import inlier_threshold, settle_inliers
+    from skchain.subspace import distances_to_subspaces, subspace_basis
+
+    rng = np.random.default_rng(0)
+    basis = np.linalg.qr(rng.normal(size=(60, 4)))[0]
+    inliers = 100 * rng.normal(size=(30, 4)) @ basis.T + rng.normal(size=(30, 60))
+    walks = np.cumsum(10 * rng.normal(size=(2, 60)), axis=1)
+    rows = np.vstack([inliers, walks])
+    everyone = np.ones(len(rows), dtype=bool)
+    # Fitted to every row, a 6-dimensional subspace gives each walk a
+    # direction of its own: by their distance to it they pass.
+    plain = distances_to_subspaces(rows, [subspace_basis(rows, 6)])[:, 0]
+    assert np.all(plain[-2:] <= inlier_threshold(plain, 1.0))
+    _, settled, _ = settle_inliers(rows, everyone, 6, 1.0, None)
+    assert not settled[-2:].any()
+    assert settled[:-2].all()

@@ -43,9 +43,12 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
 
     For every segment of ``y``, minimal samples of ``subspace_dim`` trajectories span
     candidate subspaces; the candidate that best explains the segment
-    wins, is refitted to its inliers by least squares, and the
-    trajectories farther from it than ``residual_threshold`` get the label
-    -1. Rows are never dropped: ``labels_`` has one entry per row of ``X``.
+    wins, is refitted to its inliers by least squares (each inlier then
+    judged by its distance to the fit of the others, so that an outlier
+    cannot hide in a direction the fit turned towards it, until the inliers
+    settle), and the trajectories farther from it than
+    ``residual_threshold`` get the label -1. Rows are never dropped:
+    ``labels_`` has one entry per row of ``X``.
 
     Trajectories with ``NaN`` frames (unobserved) are sampled with their
     gaps filled from their image neighbors
@@ -80,9 +83,10 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         Largest distance (in the units of ``X``) of an inlier to its
         segment's subspace. ``None`` picks the minimal sample by least
         median of squares, refits it to its inliers by least squares, and
-        sets the threshold per segment to 2.5 times the median distance to
-        that fit (see ``residual_thresholds_``): it adapts to the noise and
-        is independent of the scene's scale.
+        sets the threshold per segment from the distances to that fit
+        (see ``residual_thresholds_``): it adapts to the noise, to how
+        unevenly it falls on the tracks, and is independent of the scene's
+        scale.
     segments : {"auto", "y", "column"}, default="auto"
         Where the segment labels come from:
 
@@ -120,9 +124,15 @@ class SubspaceRANSAC(FittedAttributesMixin, TransformerMixin, BaseEstimator):
         its subspace at which a trajectory is an inlier: the trajectories
         of the segment within it keep their label, the others get -1, and
         :meth:`transform` applies the same test to new rows. It is
-        ``residual_threshold`` when given; otherwise 2.5 times the median
-        distance of the segment's trajectories to the subspace refitted to
-        its inliers, and never less than ``1e-9`` times the segment's
+        ``residual_threshold`` when given. Otherwise it is drawn from the
+        distances ``r`` of the segment's trajectories to the subspace
+        refitted to its inliers (each inlier's to the fit of the others):
+        2.5 times their median, or, when they
+        spread wider than Gaussian noise's do (real trackers' errors differ
+        from track to track), ``median(r) * exp(4 s)`` if larger, with
+        ``s = (log median(r) - log Q1(r)) / 0.6745`` the robust standard
+        deviation of ``log r`` read from the lower half (outliers sit in the
+        upper one). It is never less than ``1e-9`` times the segment's
         root-mean-square trajectory norm (a floor over rounding error for
         noise-free data).
     n_trials_ : ndarray of shape (n_segments,)

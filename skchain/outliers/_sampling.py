@@ -3,7 +3,14 @@
 import numpy as np
 
 from ..missing import fit_observed_subspace, gappy_distances
-from ..subspace import distances_to_subspaces, residuals_to_subspace
+from ..subspace import (
+    LOO_MAX_ROWS,
+    LOO_ROUNDING,
+    distances_to_subspaces,
+    leave_one_out_residuals,
+    residuals_to_subspace,
+    subspace_basis,
+)
 from ..utils import OBSERVED_ROUNDING, RESIDUAL_ROUNDING, blocks, rms_norm
 
 # An inlier lies within this many typical inlier residuals of its part's
@@ -13,8 +20,29 @@ from ..utils import OBSERVED_ROUNDING, RESIDUAL_ROUNDING, blocks, rms_norm
 # SubspaceRANSAC's typical residual is the median.
 OUTLIER_RESIDUALS = 2.5
 
+# Real trackers' residuals do not concentrate: their errors differ from
+# track to track, and the log residuals of a segment's clean tracks spread
+# 2-5 times wider than Gaussian noise's (Hopkins 155's articulated
+# sequences), so 2.5 medians cut 1.5-21% of them (9.9% on average). The
+# threshold is also at least this many robust standard deviations of the log
+# residual above the median, the deviation read from the lower half
+# (outliers sit in the upper one and would widen it): 4.2% on average there.
+# On Gaussian noise this bound stays below 2.5 medians and changes nothing;
+# with noise uneven from track to track it lets some outliers pass, fewer
+# than the clean tracks it keeps (benchmarks/outlier_rejection.py).
+OUTLIER_SPREAD = 4.0
+
+# The normal distribution's third quartile, in standard deviations: the
+# median minus the lower quartile, over this, estimates one.
+_QUARTILE_Z = 0.6745
+
 # Trials are drawn and scored this many at a time, in one batched product.
 _BATCH = 64
+
+# Most rounds of refitting and judging the inliers again (settle_inliers).
+# On 60 Hopkins 155 sequences given their true groups, 231 of 271 segments
+# settled within 3 and 32 flipped rows back and forth.
+_SETTLE_ROUNDS = 5
 
 
 def best_subspace(rows, dim, rng, *, max_trials, residual_threshold, stop_probability):
@@ -79,14 +107,44 @@ def best_subspace(rows, dim, rng, *, max_trials, residual_threshold, stop_probab
     threshold = inlier_threshold(best_residuals[not_sampled], scale, residual_threshold)
     inliers = best_residuals <= threshold
     if np.count_nonzero(inliers) >= dim:
-        _, _, vt = np.linalg.svd(rows[inliers], full_matrices=False)
-        basis = vt[:dim].T
-        residuals = distances_to_subspaces(rows, [basis])[:, 0]
-        threshold = inlier_threshold(residuals, scale, residual_threshold)
-        inliers = residuals <= threshold
+        basis, inliers, threshold = settle_inliers(rows, inliers, dim, scale, residual_threshold)
     else:
         basis = best_basis
     return basis, inliers, threshold, n_trials
+
+
+def settle_inliers(rows, inliers, dim, scale, residual_threshold):
+    """Refit the subspace to the inliers by least squares and judge again, until the inliers settle.
+
+    Each inlier is judged by its distance to the subspace of the *other*
+    inliers (:func:`~skchain.subspace.leave_one_out_residuals`), the rest by
+    their distance to the fit: a least-squares fit turns its directions
+    towards the rows it is fitted to, so an outlier let in (a random walk
+    has a far larger norm than a track's noise) would otherwise own one of
+    them and pass (``benchmarks/outlier_rejection.py`` measures both).
+    Segments of more than ``LOO_MAX_ROWS`` inliers take the plain distance.
+
+    A row on the threshold can flip in and out from round to round (its
+    own fit decides it): when the inliers repeat those of two rounds
+    before, or after ``_SETTLE_ROUNDS``, every row within the threshold of
+    the last fit is an inlier, as :meth:`SubspaceRANSAC.transform` would
+    judge it.
+    """
+    before = None
+    for _ in range(_SETTLE_ROUNDS):
+        basis = subspace_basis(rows[inliers], dim)
+        plain = distances_to_subspaces(rows, [basis])[:, 0]
+        distances = plain.copy()
+        if dim < np.count_nonzero(inliers) <= LOO_MAX_ROWS:
+            distances[inliers] = _left_out_distances(rows[inliers], plain[inliers], dim)
+        threshold = inlier_threshold(distances, scale, residual_threshold)
+        judged = distances <= threshold
+        if np.array_equal(judged, inliers) or np.count_nonzero(judged) < dim:
+            return basis, judged, threshold
+        if before is not None and np.array_equal(judged, before):
+            break
+        before, inliers = inliers, judged
+    return basis, plain <= threshold, threshold
 
 
 def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
@@ -120,6 +178,11 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
         basis = fitted[0]
     seen = np.where(weights > 0, rows, np.nan)
     distances = gappy_distances(seen, [basis])[:, 0]
+    if fitted is not None and np.count_nonzero(inliers) <= LOO_MAX_ROWS:
+        # As settle_inliers judges complete rows, each inlier by the fit of
+        # the others: here by how much its completed row's residual grows
+        # when it is left out.
+        distances[inliers] *= _left_out_growth(fitted[1], dim)
     threshold = inlier_threshold(distances, rms_norm(rows), residual_threshold, rounding=OBSERVED_ROUNDING)
     judged = distances <= threshold
     if not np.array_equal(judged, inliers):
@@ -127,14 +190,41 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     return basis, judged, threshold, fitted
 
 
+def _left_out_distances(rows, plain, dim):
+    """Each row's distance to the subspace of the others; ``plain`` where that one is rounding."""
+    left_out = leave_one_out_residuals(rows, dim)
+    accurate = left_out > LOO_ROUNDING * np.linalg.norm(rows, axis=1)
+    return np.where(accurate, np.maximum(left_out, plain), plain)
+
+
+def _left_out_growth(rows, dim):
+    """Each row's distance to the others' subspace over its distance to all rows' (1 where both vanish)."""
+    plain = distances_to_subspaces(rows, [subspace_basis(rows, dim)])[:, 0]
+    left_out = _left_out_distances(rows, plain, dim)
+    return np.divide(left_out, plain, out=np.ones_like(plain), where=plain > 0).clip(min=1.0)
+
+
 def inlier_threshold(residuals, scale, residual_threshold=None, *, rounding=RESIDUAL_ROUNDING):
-    """The given threshold, or ``OUTLIER_RESIDUALS`` median residuals above ``rounding * scale``."""
+    """The given threshold, or the inliers' bound drawn from ``residuals``, above ``rounding * scale``.
+
+    The bound is the larger of ``OUTLIER_RESIDUALS`` median residuals and
+    ``OUTLIER_SPREAD`` robust standard deviations of the log residual above
+    the median (:data:`OUTLIER_SPREAD` says why).
+    """
     if residual_threshold is not None:
         return float(residual_threshold)
     # Noise-free data: residuals are rounding errors (or, measured on
     # observed entries, the fit's precision), and so would be a threshold
-    # drawn from them alone.
-    return float(max(OUTLIER_RESIDUALS * np.median(residuals), rounding * scale))
+    # drawn from them alone; their spread is rounding's, so it is measured
+    # on the residuals raised to the floor.
+    floor = rounding * scale
+    bound = max(OUTLIER_RESIDUALS * np.median(residuals), floor)
+    raised = np.maximum(np.asarray(residuals, dtype=float), floor)
+    if raised.size and floor > 0:
+        typical = np.median(raised)
+        log_deviation = (np.log(typical) - np.log(np.percentile(raised, 25))) / _QUARTILE_Z
+        bound = max(bound, typical * np.exp(OUTLIER_SPREAD * log_deviation))
+    return float(bound)
 
 
 def _trial_distances(rows, bases):
