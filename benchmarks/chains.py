@@ -119,17 +119,22 @@ def dancing(path):
             model = KinematicChainEstimator(random_state=0, **params).fit(seq.X)
         error = segmentation_error(seq.labels[model.labels_ >= 0], model.labels_[model.labels_ >= 0])
         to_true = match_labels(seq.labels[model.labels_ >= 0], model.labels_[model.labels_ >= 0])
+        dims = {to_true.get(a, a): basis.shape[1] for a, basis in zip(model.segments_, model.subspaces_)}
         print(
             f"dancing, {title}: {len(model.chains_)} tree(s), misclassification "
-            f"{100 * error:.2f}%, {np.count_nonzero(model.labels_ < 0)} outliers"
+            f"{100 * error:.2f}%, {np.count_nonzero(model.labels_ < 0)} outliers; part dimensions "
+            f"(true group: dim) {dict(sorted(dims.items()))}"
         )
         for chain in model.chains_:
             edges = sorted(
-                (round(d["angle"], 4), to_true.get(a, a), to_true.get(b, b), d["type"])
+                (round(d["angle"], 4), to_true.get(a, a), to_true.get(b, b), d["type"], d["axis_statistic"])
                 for a, b, d in chain.edges(data=True)
             )
-            for angle, a, b, kind in edges:
-                print(f"    true group {a} - {b}: {kind}, angle {angle:.4f} rad")
+            for angle, a, b, kind, statistic in edges:
+                print(
+                    f"    true group {a} - {b}: {kind}, angle {angle:.4f} rad, link statistic "
+                    f"{statistic:.2f} (cutoff {model.axis_cutoff})"
+                )
         print("    proximity (rad), rows/columns = fitted segments:")
         for row in model.proximity_:
             print("     " + " ".join(f"{v:6.4f}" for v in row))
@@ -160,12 +165,19 @@ def independent_parts(seeds, noise):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--dancing-only", action="store_true", help="the dancing sequence only (--data)")
     parser.add_argument(
         "--data",
         default=os.environ.get("SKCHAIN_HOPKINS155"),
         help="Hopkins 155 folder, for the dancing sequence",
     )
     args = parser.parse_args(argv)
+    have_dancing = bool(args.data) and os.path.isdir(os.path.join(args.data, "dancing"))
+    if args.dancing_only:
+        if not have_dancing:
+            parser.error("--dancing-only needs --data pointing at Hopkins 155 (with its dancing folder)")
+        dancing(os.path.join(args.data, "dancing"))
+        return
     seeds = range(args.seeds)
     extent = {"noise_units": "extent"}
     print(f"synthetic human, 10 parts x 20 trajectories, 60 frames, {args.seeds} seeds")
@@ -190,7 +202,7 @@ def main(argv=None):
     joint_position_error(seeds)
     outliers(seeds, noise=0.5)
     outliers(seeds, noise=0.01, noise_units="extent")
-    if args.data and os.path.isdir(os.path.join(args.data, "dancing")):
+    if have_dancing:
         dancing(os.path.join(args.data, "dancing"))
 
 

@@ -25,30 +25,14 @@ import warnings
 from contextlib import contextmanager
 
 import numpy as np
+from _families import HOPKINS_ARTICULATED
 
 import skchain.outliers._sampling as sampling
 from skchain import SubspaceRANSAC
 from skchain.datasets import load_hopkins155, load_hopkins_sequence, make_articulated
 
 # The articulated and non-rigid sequences of Hopkins 155 (and dancing).
-ARTICULATED = (
-    "arm",
-    "articulated",
-    "articulated_g12",
-    "articulated_g13",
-    "articulated_g23",
-    "head",
-    "kanatani1",
-    "kanatani2",
-    "kanatani3",
-    "people1",
-    "people2",
-    "two_cranes",
-    "two_cranes_g12",
-    "two_cranes_g13",
-    "two_cranes_g23",
-    "dancing",
-)
+ARTICULATED = HOPKINS_ARTICULATED
 
 RULES = {"shipped": None, "2.5 medians": 0.0}
 

@@ -157,9 +157,11 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     ones. Here the subspace is fitted to the observed entries of the
     inliers (alternating least squares from their fill) and each row's
     distance is that of its observed entries
-    (:func:`~skchain.missing.gappy_distances`), the threshold drawn from
-    those distances (``OUTLIER_RESIDUALS`` medians, at least
-    ``OBSERVED_ROUNDING`` of the data's size).
+    (:func:`~skchain.missing.gappy_distances`), an inlier's grown by as
+    much as its completed row's residual grows when it is left out of the
+    fit; the threshold is drawn from those distances
+    (:func:`inlier_threshold`, at least ``OBSERVED_ROUNDING`` of the data's
+    size).
 
     Returns
     -------
