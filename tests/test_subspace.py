@@ -290,3 +290,22 @@ def test_blocks_cover_the_rows_within_the_budget():
     assert [s.stop - s.start for s in slices] == [3, 3, 3, 1]
     assert blocks(4, 10 * BLOCK_ENTRIES) == [slice(i, i + 1) for i in range(4)]
     assert blocks(0, 5) == []
+
+
+def test_leave_one_out_residuals_equal_refitting_without_each_row():
+    from skchain.subspace import distances_to_subspaces, leave_one_out_residuals, subspace_basis
+
+    rng = np.random.default_rng(0)
+    rows = rng.normal(size=(12, 4)) @ rng.normal(size=(4, 20)) + 0.1 * rng.normal(size=(12, 20))
+    rows[3] += 3.0 * rng.normal(size=20)  # a row that turns a direction of the fit towards it
+    refitted = [
+        distances_to_subspaces(rows[[i]], [subspace_basis(np.delete(rows, i, axis=0), 4)])[0, 0]
+        for i in range(len(rows))
+    ]
+    left_out, basis = leave_one_out_residuals(rows, 4, return_basis=True)
+    np.testing.assert_allclose(left_out, refitted, rtol=1e-6)
+    np.testing.assert_array_equal(left_out, leave_one_out_residuals(rows, 4))
+    full = subspace_basis(rows, 4)
+    np.testing.assert_allclose(basis @ basis.T, full @ full.T, atol=1e-12)
+    plain = distances_to_subspaces(rows, [full])[:, 0]
+    assert np.all(left_out >= plain - 1e-9) and left_out[3] > 1.5 * plain[3]

@@ -132,11 +132,16 @@ def settle_inliers(rows, inliers, dim, scale, residual_threshold):
     """
     before = None
     for _ in range(_SETTLE_ROUNDS):
-        basis = subspace_basis(rows[inliers], dim)
+        members = rows[inliers]
+        left_out = None
+        if dim < len(members) <= LOO_MAX_ROWS:
+            left_out, basis = leave_one_out_residuals(members, dim, return_basis=True)
+        else:
+            basis = subspace_basis(members, dim)
         plain = distances_to_subspaces(rows, [basis])[:, 0]
         distances = plain.copy()
-        if dim < np.count_nonzero(inliers) <= LOO_MAX_ROWS:
-            distances[inliers] = _left_out_distances(rows[inliers], plain[inliers], dim)
+        if left_out is not None:
+            distances[inliers] = _trusted_left_out(members, left_out, plain[inliers])
         threshold = inlier_threshold(distances, scale, residual_threshold)
         judged = distances <= threshold
         if np.array_equal(judged, inliers) or np.count_nonzero(judged) < dim:
@@ -192,18 +197,19 @@ def refit_on_observed(rows, weights, inliers, basis, residual_threshold):
     return basis, judged, threshold, fitted
 
 
-def _left_out_distances(rows, plain, dim):
-    """Each row's distance to the subspace of the others; ``plain`` where that one is rounding."""
-    left_out = leave_one_out_residuals(rows, dim)
+def _trusted_left_out(rows, left_out, plain):
+    """The rows' leave-one-out distances, their ``plain`` ones where those are rounding."""
     accurate = left_out > LOO_ROUNDING * np.linalg.norm(rows, axis=1)
     return np.where(accurate, np.maximum(left_out, plain), plain)
 
 
 def _left_out_growth(rows, dim):
     """Each row's distance to the others' subspace over its distance to all rows' (1 where both vanish)."""
-    plain = distances_to_subspaces(rows, [subspace_basis(rows, dim)])[:, 0]
-    left_out = _left_out_distances(rows, plain, dim)
-    return np.divide(left_out, plain, out=np.ones_like(plain), where=plain > 0).clip(min=1.0)
+    left_out, basis = leave_one_out_residuals(rows, dim, return_basis=True)
+    plain = distances_to_subspaces(rows, [basis])[:, 0]
+    # At least 1: the trusted distance is never below the plain one.
+    trusted = _trusted_left_out(rows, left_out, plain)
+    return np.divide(trusted, plain, out=np.ones_like(plain), where=plain > 0)
 
 
 def inlier_threshold(residuals, scale, residual_threshold=None, *, rounding=RESIDUAL_ROUNDING):

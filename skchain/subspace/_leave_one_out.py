@@ -21,7 +21,7 @@ _DEFLATE = 1e-28
 _BISECTIONS = 64
 
 
-def leave_one_out_residuals(rows, dim):
+def leave_one_out_residuals(rows, dim, *, return_basis=False):
     """Distance of each row to the subspace fitted to all the other rows.
 
     A wrong member otherwise hides: a least-squares fit turns one of its
@@ -36,8 +36,13 @@ def leave_one_out_residuals(rows, dim):
     ``1 / sum_k a_k^2 / (s_k^2 - mu)^2``; its residual is what the ``dim``
     largest eigenvalues' eigenvectors leave. Directions the row has nothing
     in keep their ``s_k^2`` as eigenvalues, with nothing of the row.
+
+    With ``return_basis``, also the ``dim``-dimensional basis fitted to all
+    the rows (that of :func:`~skchain.subspace.subspace_basis`), from the
+    same singular value decomposition.
     """
-    U, s, _ = np.linalg.svd(rows, full_matrices=False)
+    U, s, vt = np.linalg.svd(rows, full_matrices=False)
+    basis = vt[:dim].T
     poles = s**2  # descending
     weights = (U * s) ** 2  # a_k^2, one row per row
     totals = weights.sum(axis=1)  # squared norm of each row
@@ -77,4 +82,5 @@ def leave_one_out_residuals(rows, dim):
     shares = np.concatenate([shares, np.zeros_like(weights)], axis=1)
     top = np.argsort(-values, axis=1, kind="stable")[:, :dim]
     projected = np.take_along_axis(shares, top, axis=1).sum(axis=1)
-    return np.sqrt(np.maximum(totals - projected, 0.0))
+    residuals = np.sqrt(np.maximum(totals - projected, 0.0))
+    return (residuals, basis) if return_basis else residuals
