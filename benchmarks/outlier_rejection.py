@@ -55,11 +55,11 @@ def threshold_rule(spread):
         sampling.OUTLIER_SPREAD = shipped
 
 
-def rejected_share(X, groups, spread, random_state=0):
+def rejector_labels(X, groups, spread):
+    """``SubspaceRANSAC(random_state=0)``'s labels given ``groups``, under the rule ``spread``."""
     with threshold_rule(spread), warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        labels = SubspaceRANSAC(random_state=random_state).fit(X, groups).labels_
-    return float(np.mean(labels == -1))
+        return SubspaceRANSAC(random_state=0).fit(X, groups).labels_
 
 
 def hopkins_rows(folder):
@@ -67,7 +67,8 @@ def hopkins_rows(folder):
     shares = {rule: {} for rule in RULES}
     for sequence in sequences:
         for rule, spread in RULES.items():
-            shares[rule][sequence.name] = rejected_share(sequence.X, sequence.labels, spread)
+            labels = rejector_labels(sequence.X, sequence.labels, spread)
+            shares[rule][sequence.name] = float(np.mean(labels == -1))
     return shares
 
 
@@ -115,9 +116,7 @@ def synthetic_rows(seeds, noises, spreads, outlier_fraction):
                 lost, found = [], []
                 for seed in range(seeds):
                     X, groups, truth = synthetic_scene(seed, noise, spread, outlier_fraction)
-                    with threshold_rule(rule_spread), warnings.catch_warnings():
-                        warnings.simplefilter("ignore")
-                        labels = SubspaceRANSAC(random_state=0).fit(X, groups).labels_
+                    labels = rejector_labels(X, groups, rule_spread)
                     out = truth < 0
                     lost.append(np.mean(labels[~out] == -1))
                     found.append(np.mean(labels[out] == -1))
