@@ -59,6 +59,51 @@ def test_k_subspaces_reseeds_a_starved_segment():
     assert segmentation_error(scene.labels, fixed) < segmentation_error(scene.labels, merged) / 2
 
 
+def _k_subspaces_refitting_every_round(X, labels, n_clusters, dim, leave_one_out):
+    """k-subspaces as written before segments kept their fits: every segment refitted every round."""
+    from skchain.cluster._articulated._k_subspaces import reseed_starved, segment_basis
+    from skchain.subspace import LOO_MAX_ROWS, distances_to_subspaces, leave_one_out_residuals
+
+    for _ in range(30):
+        distances = np.full((X.shape[0], n_clusters), np.inf)
+        for k in range(n_clusters):
+            members = np.flatnonzero(labels == k)
+            if members.size <= dim + 1:
+                distances[members] = np.inf
+                distances[members, k] = 0.0
+                continue
+            distances[:, k] = distances_to_subspaces(X, [segment_basis(X[members], dim)])[:, 0]
+            if leave_one_out and members.size <= LOO_MAX_ROWS:
+                distances[members, k] = leave_one_out_residuals(X[members], dim)
+        new = reseed_starved(X, distances.argmin(axis=1), distances, n_clusters, dim)
+        if np.array_equal(new, labels):
+            break
+        labels = new
+    return labels
+
+
+@pytest.mark.parametrize("leave_one_out", [False, True])
+def test_k_subspaces_refits_only_the_segments_a_round_changed(monkeypatch, leave_one_out):
+    from skchain.cluster._articulated import _k_subspaces
+
+    scene = make_articulated("human", noise=0.01, noise_units="extent", random_state=2)
+    rng = np.random.default_rng(0)
+    start = np.where(
+        rng.random(len(scene.labels)) < 0.3, rng.integers(0, 10, len(scene.labels)), scene.labels
+    )
+    expected = _k_subspaces_refitting_every_round(scene.X, start, 10, 4, leave_one_out)
+    fits = []
+    original = _k_subspaces.segment_basis
+    monkeypatch.setattr(
+        _k_subspaces, "segment_basis", lambda rows, dim: fits.append(1) or original(rows, dim)
+    )
+    labels, n_iter = k_subspaces(scene.X, start, 10, 4, leave_one_out=leave_one_out)
+    np.testing.assert_array_equal(labels, expected)
+    assert n_iter >= 3
+    # Rounds after the first refit only the segments whose members moved.
+    assert len(fits) < 10 * n_iter
+
+
 @pytest.mark.parametrize(
     "X, params, match",
     [

@@ -22,25 +22,41 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
     Returns the labels and the number of rounds run.
     """
     labels = labels.copy()
+    # A segment's distances depend on its members only; late rounds move a
+    # few rows, so the segments they leave untouched keep last round's.
+    columns = [None] * n_clusters
+    fitted_members = [None] * n_clusters
     for n_iter in range(1, max_iter + 1):
         distances = np.full((X.shape[0], n_clusters), np.inf)
+        starved = []
         for k in range(n_clusters):
             members = np.flatnonzero(labels == k)
             if members.size <= dim + 1:
-                # Too few rows to fit (and check) a subspace: they stay.
-                distances[members] = np.inf
-                distances[members, k] = 0.0
+                starved.append((k, members))
                 continue
-            basis = segment_basis(X[members], dim)
-            distances[:, k] = distances_to_subspaces(X, [basis])[:, 0]
-            if leave_one_out and members.size <= LOO_MAX_ROWS:
-                distances[members, k] = leave_one_out_residuals(X[members], dim)
+            if fitted_members[k] is None or not np.array_equal(members, fitted_members[k]):
+                columns[k] = _segment_distances(X, members, dim, leave_one_out)
+                fitted_members[k] = members
+            distances[:, k] = columns[k]
+        for k, members in starved:
+            # Too few rows to fit (and check) a subspace: they stay.
+            distances[members] = np.inf
+            distances[members, k] = 0.0
         new = distances.argmin(axis=1)
         new = reseed_starved(X, new, distances, n_clusters, dim)
         if np.array_equal(new, labels):
             break
         labels = new
     return labels, n_iter
+
+
+def _segment_distances(X, members, dim, leave_one_out):
+    """Distance of every row to the subspace of ``members`` (the members' own left out)."""
+    basis = segment_basis(X[members], dim)
+    column = distances_to_subspaces(X, [basis])[:, 0]
+    if leave_one_out and members.size <= LOO_MAX_ROWS:
+        column[members] = leave_one_out_residuals(X[members], dim)
+    return column
 
 
 def segment_basis(rows, dim):
