@@ -292,6 +292,23 @@ def test_blocks_cover_the_rows_within_the_budget():
     assert blocks(0, 5) == []
 
 
+@pytest.mark.parametrize("case", ["pixels", "duplicated", "zero_row", "exact"])
+def test_leave_one_out_bisection_stops_early_only_where_later_steps_change_nothing(monkeypatch, case):
+    from skchain.subspace import _leave_one_out, leave_one_out_residuals
+
+    rng = np.random.default_rng(1)
+    rows = 300.0 * rng.normal(size=(25, 4)) @ rng.normal(size=(4, 80))
+    if case != "exact":
+        rows += rng.normal(size=rows.shape)
+    if case == "duplicated":
+        rows[5] = rows[6]
+    if case == "zero_row":
+        rows[0] = 0.0
+    early = leave_one_out_residuals(rows, 4)
+    monkeypatch.setattr(_leave_one_out, "_SETTLED_FROM", _leave_one_out._BISECTIONS)
+    np.testing.assert_array_equal(early, leave_one_out_residuals(rows, 4))
+
+
 def test_leave_one_out_residuals_equal_refitting_without_each_row():
     from skchain.subspace import distances_to_subspaces, leave_one_out_residuals, subspace_basis
 

@@ -19,6 +19,8 @@ LOO_ROUNDING = 1e-6
 # equation (each halves the bracket).
 _DEFLATE = 1e-28
 _BISECTIONS = 64
+# Steps after which the bisection checks whether its brackets stopped moving.
+_SETTLED_FROM = 48
 
 
 def leave_one_out_residuals(rows, dim, *, return_basis=False):
@@ -63,13 +65,27 @@ def leave_one_out_residuals(rows, dim, *, return_basis=False):
     below = np.concatenate([sorted_poles[:, 1:], np.zeros((len(rows), 1))], axis=1)[:, :n_roots]
     lo = np.where(j[None, :] + 1 < n_live[:, None], below, (smallest - totals)[:, None])
     valid = j[None, :] < n_live[:, None]
-    for _ in range(_BISECTIONS):
+    # The bisection's arrays are small (rows x roots x poles) and stepped 64
+    # times, so its cost is the number of NumPy calls and allocations: the
+    # buffers are made once, and the terms of deflated poles stay the zeros
+    # they start as.
+    shape = (len(rows), n_roots, poles.size)
+    numerators = np.broadcast_to(weights[:, None, :], shape)
+    counted = np.broadcast_to(weights[:, None, :] > 0, shape)
+    gap, terms = np.empty(shape), np.zeros(shape)
+    for step in range(_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        gap = poles[None, None, :] - mid[:, :, None]
-        terms = np.divide(weights[:, None, :], gap, out=np.zeros_like(gap), where=weights[:, None, :] > 0)
+        np.subtract(poles[None, None, :], mid[:, :, None], out=gap)
+        np.divide(numerators, gap, out=terms, where=counted)
         # The secular function decreases across each bracket.
         above = 1.0 - terms.sum(axis=2) > 0
-        lo, hi = np.where(above, mid, lo), np.where(above, hi, mid)
+        # A step that moves no end leaves every later step the same: the
+        # brackets have shrunk to adjacent floats (after 53-54 steps on
+        # pixel data), and stopping there changes no digit.
+        if step >= _SETTLED_FROM and not np.where(above, mid != lo, mid != hi).any():
+            break
+        np.copyto(lo, mid, where=above)
+        np.copyto(hi, mid, where=~above)
     mu = 0.5 * (lo + hi)
     gap = poles[None, None, :] - mu[:, :, None]
     slope = np.divide(weights[:, None, :], gap**2, out=np.zeros_like(gap), where=weights[:, None, :] > 0).sum(
