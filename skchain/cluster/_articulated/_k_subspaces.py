@@ -51,7 +51,11 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
 
 
 def _segment_distances(X, members, dim, leave_one_out):
-    """Distance of every row to the subspace of ``members`` (the members' own left out)."""
+    """Distance of every row to the subspace of ``members``.
+
+    With ``leave_one_out``, each member's is to the subspace of the other
+    members (segments of up to ``LOO_MAX_ROWS`` rows).
+    """
     basis = segment_basis(X[members], dim)
     column = distances_to_subspaces(X, [basis])[:, 0]
     if leave_one_out and members.size <= LOO_MAX_ROWS:
