@@ -104,6 +104,20 @@ def test_k_subspaces_refits_only_the_segments_a_round_changed(monkeypatch, leave
     assert len(fits) < 10 * n_iter
 
 
+# A segment with more rows than 4 x its columns takes its basis from the Gram
+# matrix and its leave-one-out residuals from an SVD; a shorter one, both from one SVD.
+@pytest.mark.parametrize("n_frames, n_points", [(60, 60), (12, 120)])
+def test_a_segments_distances_take_one_svd_and_equal_two(n_frames, n_points):
+    from skchain.cluster._articulated._k_subspaces import _segment_distances, segment_basis
+    from skchain.subspace import distances_to_subspaces, leave_one_out_residuals
+
+    scene = make_articulated("human", n_frames=n_frames, n_points=n_points, noise=1.0, random_state=0)
+    members = np.flatnonzero(scene.labels == 3)
+    expected = distances_to_subspaces(scene.X, [segment_basis(scene.X[members], 4)])[:, 0]
+    expected[members] = leave_one_out_residuals(scene.X[members], 4)
+    np.testing.assert_array_equal(_segment_distances(scene.X, members, 4, True), expected)
+
+
 @pytest.mark.parametrize(
     "X, params, match",
     [

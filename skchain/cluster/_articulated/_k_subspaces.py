@@ -56,10 +56,18 @@ def _segment_distances(X, members, dim, leave_one_out):
     With ``leave_one_out``, each member's is to the subspace of the other
     members (segments of up to ``LOO_MAX_ROWS`` rows).
     """
-    basis = segment_basis(X[members], dim)
-    column = distances_to_subspaces(X, [basis])[:, 0]
-    if leave_one_out and members.size <= LOO_MAX_ROWS:
-        column[members] = leave_one_out_residuals(X[members], dim)
+    rows = X[members]
+    left_out = leave_one_out and members.size <= LOO_MAX_ROWS
+    if left_out and members.size <= _GRAM_ROWS * X.shape[1]:
+        # The leave-one-out residuals start from the segment's SVD, whose
+        # basis is the one segment_basis would compute again.
+        own, basis = leave_one_out_residuals(rows, dim, return_basis=True)
+        column = distances_to_subspaces(X, [basis])[:, 0]
+        column[members] = own
+        return column
+    column = distances_to_subspaces(X, [segment_basis(rows, dim)])[:, 0]
+    if left_out:
+        column[members] = leave_one_out_residuals(rows, dim)
     return column
 
 
