@@ -431,12 +431,12 @@ class LocalSubspaceClustering(
 
         # Local subspaces need neighbors; a tiny input is all one window has.
         min_rows = min(self.n_neighbors + 2, X.shape[0])
+        windows = sliding_windows(n_frames, self.window)
 
         def summed(rank, n_clusters):
             ranks.clear()  # the projections of this affinity only
             local_dims.clear()
-            windows = sliding_windows(n_frames, self.window)
-            with self._stage(f"affinity over {len(windows)} windows of {windows[0][1]}-{n_frames} frames"):
+            with self._stage(f"affinity over {len(windows)} windows of {self.window}-{n_frames} frames"):
                 return windowed_affinity(
                     X,
                     windows,

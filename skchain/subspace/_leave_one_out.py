@@ -87,10 +87,8 @@ def leave_one_out_residuals(rows, dim, *, return_basis=False):
         np.copyto(lo, mid, where=above)
         np.copyto(hi, mid, where=~above)
     mu = 0.5 * (lo + hi)
-    gap = poles[None, None, :] - mu[:, :, None]
-    slope = np.divide(weights[:, None, :], gap**2, out=np.zeros_like(gap), where=weights[:, None, :] > 0).sum(
-        axis=2
-    )
+    np.subtract(poles[None, None, :], mu[:, :, None], out=gap)
+    slope = np.divide(numerators, gap**2, out=np.zeros(shape), where=counted).sum(axis=2)
     shares = np.where(valid, 1.0 / np.maximum(slope, np.finfo(float).tiny), 0.0)
     # The dim largest eigenvalues: the roots and the deflated poles (which
     # hold nothing of the row) compete.

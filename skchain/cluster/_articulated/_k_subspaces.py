@@ -24,8 +24,7 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
     labels = labels.copy()
     # A segment's distances depend on its members only; late rounds move a
     # few rows, so the segments they leave untouched keep last round's.
-    columns = [None] * n_clusters
-    fitted_members = [None] * n_clusters
+    fitted = [(None, None)] * n_clusters  # (members, distances) per segment
     for n_iter in range(1, max_iter + 1):
         distances = np.full((X.shape[0], n_clusters), np.inf)
         starved = []
@@ -34,10 +33,9 @@ def k_subspaces(X, labels, n_clusters, dim, *, max_iter=30, leave_one_out=False)
             if members.size <= dim + 1:
                 starved.append((k, members))
                 continue
-            if fitted_members[k] is None or not np.array_equal(members, fitted_members[k]):
-                columns[k] = _segment_distances(X, members, dim, leave_one_out)
-                fitted_members[k] = members
-            distances[:, k] = columns[k]
+            if fitted[k][0] is None or not np.array_equal(members, fitted[k][0]):
+                fitted[k] = (members, _segment_distances(X, members, dim, leave_one_out))
+            distances[:, k] = fitted[k][1]
         for k, members in starved:
             # Too few rows to fit (and check) a subspace: they stay.
             distances[members] = np.inf
@@ -57,18 +55,24 @@ def _segment_distances(X, members, dim, leave_one_out):
     members (segments of up to ``LOO_MAX_ROWS`` rows).
     """
     rows = X[members]
-    left_out = leave_one_out and members.size <= LOO_MAX_ROWS
-    if left_out and members.size <= _GRAM_ROWS * X.shape[1]:
+    own = None
+    if not (leave_one_out and members.size <= LOO_MAX_ROWS):
+        basis = segment_basis(rows, dim)
+    elif _tall(rows):
+        basis, own = segment_basis(rows, dim), leave_one_out_residuals(rows, dim)
+    else:
         # The leave-one-out residuals start from the segment's SVD, whose
         # basis is the one segment_basis would compute again.
         own, basis = leave_one_out_residuals(rows, dim, return_basis=True)
-        column = distances_to_subspaces(X, [basis])[:, 0]
+    column = distances_to_subspaces(X, [basis])[:, 0]
+    if own is not None:
         column[members] = own
-        return column
-    column = distances_to_subspaces(X, [segment_basis(rows, dim)])[:, 0]
-    if left_out:
-        column[members] = leave_one_out_residuals(rows, dim)
     return column
+
+
+def _tall(rows):
+    """Whether a segment is tall enough for its Gram matrix to serve instead of an SVD."""
+    return rows.shape[0] > _GRAM_ROWS * rows.shape[1]
 
 
 def segment_basis(rows, dim):
@@ -79,9 +83,9 @@ def segment_basis(rows, dim):
     same basis several times faster than an SVD of the rows (k-subspaces
     fits one per segment per round). Short segments take the SVD.
     """
-    if rows.shape[0] <= _GRAM_ROWS * rows.shape[1]:
-        return subspace_basis(rows, dim)
-    return gram_basis(rows, dim)
+    if _tall(rows):
+        return gram_basis(rows, dim)
+    return subspace_basis(rows, dim)
 
 
 def reseed_starved(X, labels, distances, n_clusters, dim):
@@ -121,7 +125,7 @@ def total_residual(X, labels, n_clusters, dim):
     for k in range(n_clusters):
         rows = X[labels == k]
         if rows.shape[0] > dim:
-            if rows.shape[0] > _GRAM_ROWS * rows.shape[1]:
+            if _tall(rows):
                 residuals = residuals_to_subspace(rows, gram_basis(rows, dim))
                 total += float(np.einsum("ij,ij->", residuals, residuals))
             else:
