@@ -38,6 +38,7 @@ from sklearn.base import clone
 from sklearn.utils import Bunch
 
 from skchain import KinematicChainEstimator, LocalSubspaceClustering
+from skchain.cluster import ArticulatedMotionClustering
 from skchain.datasets import load_hopkins_sequence, make_articulated
 from skchain.datasets._loss_patterns import check_missing, observed_mask
 from skchain.metrics import chain_scores, match_labels, segmentation_error
@@ -306,7 +307,13 @@ def _three_fills(n_clusters, random_state):
     )
 
 
-ESTIMATORS = {"default": _default, "lsa": _lsa, "three-fills": _three_fills}
+def _part_moves(n_clusters, random_state):
+    # The default segmenter followed by the whole-part search.
+    segmenter = ArticulatedMotionClustering(n_clusters, part_moves=True, random_state=random_state)
+    return KinematicChainEstimator(segmenter=segmenter, random_state=random_state)
+
+
+ESTIMATORS = {"default": _default, "lsa": _lsa, "three-fills": _three_fills, "part-moves": _part_moves}
 
 
 def estimator_factory(spec):
@@ -316,7 +323,8 @@ def estimator_factory(spec):
     ``KinematicChainEstimator(n_clusters=k, random_state=0)``; ``"lsa"``: the
     paper's segmentation, ``LocalSubspaceClustering`` with the rank
     estimated, as its segmenter; ``"three-fills"``: ``fill_neighbors=(16, 12,
-    24)``), or ``"package.module:name"`` (or
+    24)``; ``"part-moves"``: ``ArticulatedMotionClustering(part_moves=True)``
+    as its segmenter), or ``"package.module:name"`` (or
     ``"package.module.name"``) of a callable taking ``n_clusters`` and
     ``random_state``. When what it returns has no ``segmenter`` parameter
     it is taken as a segmenter, inside ``KinematicChainEstimator``.

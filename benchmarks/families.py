@@ -136,7 +136,8 @@ def main(argv=None):
         default=["default"],
         metavar="SPEC",
         help="'default', 'lsa' (LocalSubspaceClustering, rank estimated, as the "
-        "segmenter) or a dotted path to a factory (n_clusters, random_state); several "
+        "segmenter), 'three-fills', 'part-moves' (the default segmenter with "
+        "part_moves=True) or a dotted path to a factory (n_clusters, random_state); several "
         "are compared side by side",
     )
     parser.add_argument("--json", metavar="FILE", help="write the rows and every scene's record")

@@ -102,6 +102,8 @@ def test_evaluate_counts_value_errors_and_reports_other_exceptions():
 def test_estimators_by_name_or_dotted_path():
     lsa = _families.estimator_factory("lsa")(7, 0)
     assert type(lsa.segmenter).__name__ == "LocalSubspaceClustering" and lsa.segmenter.n_clusters == 7
+    moves = _families.estimator_factory("part-moves")(6, 0)
+    assert moves.segmenter.part_moves and moves.segmenter.n_clusters == 6
     wrapped = _families.estimator_factory("skchain.LocalSubspaceClustering")(5, 0)
     assert type(wrapped).__name__ == "KinematicChainEstimator" and wrapped.segmenter.n_clusters == 5
     direct = _families.estimator_factory("skchain:KinematicChainEstimator")(4, 0)

@@ -5,6 +5,7 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClusterMixin, _fit_context
+from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
@@ -19,9 +20,15 @@ from ...utils import (
 from .._n_clusters import residual_n_clusters
 from .._sparse_graph import AFFINITY_GRAPHS, candidate_count, use_sparse
 from ._ensemble import DEFAULT_NEIGHBORHOODS, check_neighborhoods, fit_ensemble
-from ._graphs import DenseResidualGraph, SparseResidualGraph
-from ._k_subspaces import part_subspaces, refit_segments
+from ._graphs import RANK_MARGIN, DenseResidualGraph, SparseResidualGraph
+from ._k_subspaces import part_subspaces, refit_segments, total_residual
+from ._neighbors import principal_coordinates
 from ._outliers import inlier_mask, outlier_scores
+from ._search import search_parts
+
+# Image neighbors of each trajectory that make two parts adjacent for the
+# whole-part moves.
+_MOVE_NEIGHBORS = 10
 
 
 class ArticulatedMotionClustering(
@@ -108,6 +115,18 @@ class ArticulatedMotionClustering(
         Restarts of k-means on the spectral embedding.
     max_iter : int, default=30
         Rounds of each k-subspaces stage.
+    part_moves : bool, default=False
+        After the ensemble, search moves of whole parts that k-subspaces
+        cannot make one row at a time: re-split each pair of adjacent parts
+        where two subspaces fit best, and merge two adjacent parts while
+        splitting another in two. A move is kept only if it lowers the
+        total residual, so it helps only where the lowest residual is the
+        right segmentation: long clips under an affine camera (simulated
+        bodies and projected motion capture, where it halves the error).
+        On perspective scenes, short clips and real tracks a labelling
+        that fits the noise better than the truth exists, the moves find
+        it, and the error grows (see the :ref:`benchmarks
+        <benchmark-part-moves>`); hence off by default.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means.
     n_jobs : int, default=None
@@ -160,6 +179,7 @@ class ArticulatedMotionClustering(
         "outlier_neighbors": [Interval(Integral, 1, None, closed="left")],
         "n_init": [Interval(Integral, 1, None, closed="left")],
         "max_iter": [Interval(Integral, 1, None, closed="left")],
+        "part_moves": ["boolean"],
         "random_state": ["random_state"],
         "n_jobs": [Integral, None],
     }
@@ -178,6 +198,7 @@ class ArticulatedMotionClustering(
         outlier_neighbors=20,
         n_init=10,
         max_iter=30,
+        part_moves=False,
         random_state=None,
         n_jobs=None,
     ):
@@ -192,6 +213,7 @@ class ArticulatedMotionClustering(
         self.outlier_neighbors = outlier_neighbors
         self.n_init = n_init
         self.max_iter = max_iter
+        self.part_moves = part_moves
         self.random_state = random_state
         self.n_jobs = n_jobs
 
@@ -262,14 +284,37 @@ class ArticulatedMotionClustering(
                 random_state=self.random_state,
                 n_jobs=self.n_jobs,
             )
-        self.residual_ = best.residual + graph.left_out
+            labels, residual = best.labels, best.residual
+            if self.part_moves:
+                labels, residual = self._move_parts(X[inliers], graph, labels)
+        self.residual_ = residual + graph.left_out
         self.affinity_matrix_ = best.affinity
         self.neighborhood_ = best.neighborhood
         self.n_iter_ = best.n_iter
         self.labels_ = np.full(X.shape[0], -1)
-        self.labels_[inliers] = best.labels
+        self.labels_[inliers] = labels
         self.subspaces_ = part_subspaces(X, self.labels_, self.n_clusters_, dim)
         return self
+
+    def _move_parts(self, trajectories, graph, labels):
+        """The ensemble's labels after the whole-part search, and their residual."""
+        rows = graph.rows
+        if rows.shape[1] > graph.dim * self.n_clusters_ + RANK_MARGIN:
+            # The dense path's rows are whole trajectories; the moves only
+            # compare residuals, which the leading directions carry.
+            rows = principal_coordinates(rows, graph.dim * self.n_clusters_ + RANK_MARGIN)[0]
+        positions = trajectories.reshape(len(trajectories), -1, 2).mean(axis=1)
+        neighbors = graph.order[:, 1 : 1 + _MOVE_NEIGHBORS]
+        labels = search_parts(
+            rows,
+            labels,
+            self.n_clusters_,
+            graph.dim,
+            neighbors,
+            positions,
+            random_state=check_random_state(self.random_state),
+        )
+        return labels, total_residual(graph.rows, labels, self.n_clusters_, graph.dim)
 
     def _image_graph(self, X, neighborhoods, dim):
         """Every trajectory's image neighbors, dense or sparse as ``affinity_graph`` says."""
