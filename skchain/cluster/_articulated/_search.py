@@ -134,7 +134,7 @@ def resplit_pairs(rows, labels, n_clusters, dim, neighbors, positions):
         )
         sides, costs = two_subspaces(local_coordinates(rows[union], dim), starts, dim)
         best = int(np.argmin(costs))
-        if best == 0 and np.array_equal(sides[0], starts[0]) or not np.isfinite(costs[best]):
+        if (best == 0 and np.array_equal(sides[0], starts[0])) or not np.isfinite(costs[best]):
             continue
         side_b = sides[best]
         if np.mean(side_b[: in_a.size]) > 0.5:  # keep each label on most of its old rows
