@@ -50,8 +50,9 @@ def fit(scene, part_moves):
     seconds = time.perf_counter() - start
     # The residual on the rows both labellings keep, against the truth's.
     kept = model.segmenter_.labels_ >= 0
-    found = total_residual(scene.X[kept], model.segmenter_.labels_[kept], k, 4)
-    truth = total_residual(scene.X[kept], scene.labels[kept], k, 4)
+    dim = segmenter.subspace_dim
+    found = total_residual(scene.X[kept], model.segmenter_.labels_[kept], k, dim)
+    truth = total_residual(scene.X[kept], scene.labels[kept], k, dim)
     exact = chain_scores(scene.chains, model.chains_, scene.labels, model.labels_)["exact"] == 1.0
     return segmentation_error(scene.labels, model.labels_), exact, found / truth - 1.0, seconds
 

@@ -123,15 +123,19 @@ def total_residual(X, labels, n_clusters, dim):
     """Sum of squared distances of the rows to their segment's fitted subspace."""
     total = 0.0
     for k in range(n_clusters):
-        rows = X[labels == k]
-        if rows.shape[0] > dim:
-            if _tall(rows):
-                residuals = residuals_to_subspace(rows, gram_basis(rows, dim))
-                total += float(np.einsum("ij,ij->", residuals, residuals))
-            else:
-                s = np.linalg.svd(rows, compute_uv=False)
-                total += float(np.sum(s[dim:] ** 2))
+        total += segment_residual(X[labels == k], dim)
     return total
+
+
+def segment_residual(rows, dim):
+    """Squared distance of ``rows`` to their best ``dim``-dimensional subspace (0 up to ``dim`` rows)."""
+    if rows.shape[0] <= dim:
+        return 0.0
+    if _tall(rows):
+        residuals = residuals_to_subspace(rows, gram_basis(rows, dim))
+        return float(np.einsum("ij,ij->", residuals, residuals))
+    s = np.linalg.svd(rows, compute_uv=False)
+    return float(np.sum(s[dim:] ** 2))
 
 
 def part_subspaces(X, labels, n_clusters, dim):

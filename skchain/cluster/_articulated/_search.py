@@ -17,7 +17,8 @@ whole trajectories. Many starts (cuts across the image) run as one batch.
 
 import numpy as np
 
-from ._k_subspaces import k_subspaces, total_residual
+from ...subspace import distances_to_subspaces
+from ._k_subspaces import k_subspaces, segment_residual, total_residual
 
 # Principal coordinates beyond 2 * dim that a local problem keeps.
 _LOCAL_MARGIN = 4
@@ -69,13 +70,6 @@ def adjacent_pairs(labels, neighbors, n_clusters):
     return [(a, b) for a in range(n_clusters) for b in range(a + 1, n_clusters) if touch[a, b]]
 
 
-def segment_residual(rows, dim):
-    """Squared distance of ``rows`` to their best ``dim``-dimensional subspace."""
-    if rows.shape[0] <= dim:
-        return 0.0
-    return float(np.sum(np.linalg.svd(rows, compute_uv=False)[dim:] ** 2))
-
-
 def local_coordinates(rows, dim):
     """``rows`` in their own leading principal directions (``2 * dim + _LOCAL_MARGIN``)."""
     u, s, _ = np.linalg.svd(rows, full_matrices=False)
@@ -93,15 +87,19 @@ def two_subspaces(coords, starts, dim, *, n_iter=15):
     """
     sides = starts.copy()
     squared = np.einsum("ij,ij->i", coords, coords)
+    scatters, values = _side_scatters(coords, sides), None
     for _ in range(n_iter):
-        bases = np.linalg.eigh(_side_scatters(coords, sides))[1][..., -dim:]
-        projected = coords @ bases  # (n_starts, 2, n_rows, dim)
+        values, vectors = np.linalg.eigh(scatters)
+        projected = coords @ vectors[..., -dim:]  # (n_starts, 2, n_rows, dim)
         distances = squared - np.einsum("bsnd,bsnd->bsn", projected, projected)
         new = distances[:, 1] < distances[:, 0]
         if np.array_equal(new, sides):
-            break
+            break  # values are those of the final sides
         sides = new
-    top = np.linalg.eigvalsh(_side_scatters(coords, sides))[..., -dim:].sum(axis=-1)
+        scatters, values = _side_scatters(coords, sides), None
+    if values is None:
+        values = np.linalg.eigvalsh(scatters)
+    top = values[..., -dim:].sum(axis=-1)
     costs = (np.stack([~sides, sides], axis=1) @ squared - top).sum(axis=1)
     small = np.minimum(sides.sum(axis=1), (~sides).sum(axis=1)) <= dim + 1
     costs[small] = np.inf
@@ -169,7 +167,8 @@ def best_split(rows, positions, dim, rng):
             np.linalg.svd(coords[np.argsort(gaps)[:seed_size]], full_matrices=False)[2][:dim].T
             for gaps in (from_first, _squared_gaps(centred, second))
         ]
-        starts.append(_distances(coords, bases[1]) < _distances(coords, bases[0]))
+        near = distances_to_subspaces(coords, bases)
+        starts.append(near[:, 1] < near[:, 0])
     sides, costs = two_subspaces(coords, np.array(starts), dim)
     best = int(np.argmin(costs))
     if not np.isfinite(costs[best]):
@@ -182,11 +181,6 @@ def _squared_gaps(points, row):
     """Squared image distance of every point to point ``row``."""
     gaps = points - points[row]
     return np.einsum("ij,ij->i", gaps, gaps)
-
-
-def _distances(coords, basis):
-    """Squared distance of each row to the span of ``basis``'s orthonormal columns."""
-    return np.einsum("ij,ij->i", coords, coords) - np.sum((coords @ basis) ** 2, axis=1)
 
 
 def merge_and_split(rows, labels, n_clusters, dim, neighbors, positions, rng):
