@@ -95,10 +95,13 @@ def readmit(values, gaps, labels, centered, dims_of):
     long-enough track whose observed entries lie as close to a part's
     subspace (fitted to the refilled ``centered`` tracks) as the part's own
     tracks do, within ``OUTLIER_RMS`` times their root mean square, joins
-    that part; the others stay outliers.
+    that part; the others stay outliers. Parts of no more tracks than
+    their dimension take none.
     """
     rejected = np.flatnonzero(gaps.kept & (labels < 0))
-    parts = part_members(labels)
+    # A part of no more tracks than its dimension fits them exactly: it has
+    # no subspace to judge by, nor a spread of its own to set the limit.
+    parts = [(label, members) for label, members in part_members(labels) if members.sum() > dims_of[label]]
     if rejected.size == 0 or not parts:
         return labels
     weights = gaps.weights
