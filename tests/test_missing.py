@@ -168,26 +168,27 @@ def test_short_tracks_join_the_part_their_observed_frames_fit():
     assert np.array_equal(found[gaps.kept], truth[gaps.kept])
 
 
-def test_rejected_tracks_rejoin_real_parts_and_a_part_of_too_few_tracks_takes_none():
+@pytest.mark.parametrize("n_small", [2, 4])
+def test_a_rejected_track_rejoins_its_part_past_a_part_of_too_few_tracks(n_small):
     # After the second rejection a part can keep no more tracks than its
-    # dimension (human, 1 px, half of the entries lost at random, seed 8
-    # left one of 3). Readmission raised "dim=4 is out of range" on it.
+    # dimension (4). With fewer, readmission raised "dim=4 is out of
+    # range" (human, 1 px, half of the entries lost at random); with as
+    # many, the part fits its tracks exactly, its limit is zero, and a
+    # rejected track nearest to it stayed out although it fits its own part.
     from skchain.chain._gaps import readmit
 
     rng = np.random.default_rng(0)
     n_frames = 15
-    bases = [np.linalg.qr(rng.normal(size=(2 * n_frames, 4)))[0] for _ in range(2)]
-    X = np.vstack([rng.normal(size=(n, 4)) @ b.T * 10 for n, b in zip((30, 3), bases)])
-    X += 0.01 * rng.normal(size=X.shape)
-    X[np.repeat(rng.random((len(X), n_frames)) < 0.2, 2, axis=1)] = np.nan
+    basis = np.linalg.qr(rng.normal(size=(2 * n_frames, 4)))[0]
+    exact = rng.normal(size=(31 + n_small, 4)) @ basis.T * 10
+    X = exact + np.r_[0.05 * rng.normal(size=(31, 2 * n_frames)), np.zeros((n_small, 2 * n_frames))]
+    X[:31][np.repeat(rng.random((31, n_frames)) < 0.2, 2, axis=1)] = np.nan
     gaps = read_gaps(X, dim=4, share=0.5)
-    labels = np.repeat([0, 1], [30, 3])
-    labels[[0, 31]] = -1  # rejected: one track of each part
-    centered = gaps.filled
-    found = readmit(X, gaps, labels, centered, {0: 4, 1: 4})
-    assert found[0] == 0  # it fits its part where it was seen
-    assert found[31] == -1  # its part of 2 tracks cannot judge it
-    assert np.array_equal(found[labels >= 0], labels[labels >= 0])
+    labels = np.repeat([0, 1], [31, n_small])
+    labels[0] = -1  # rejected, and nearest to part 1's exact subspace
+    found = readmit(X, gaps, labels, gaps.filled, {0: 4, 1: 4})
+    assert found[0] == 0
+    assert np.array_equal(found[1:], labels[1:])
 
 
 def test_nothing_long_enough_is_a_clear_error():
