@@ -8,6 +8,7 @@ from skchain.cluster._articulated._k_subspaces import k_subspaces, total_residua
 from skchain.cluster._articulated._neighbors import mean_image_distances
 from skchain.datasets import make_articulated
 from skchain.metrics import segmentation_error
+from skchain.missing import ARTICULATED_SHARE, observed_total_residual, read_gaps
 
 
 @pytest.mark.parametrize("noise", [0.0, 1.0])
@@ -43,6 +44,38 @@ def test_ensemble_keeps_the_smallest_residual():
     for pair in full.neighborhoods:
         single = ArticulatedMotionClustering(5, neighborhoods=[pair], random_state=0).fit(scene.X)
         assert full.residual_ <= single.residual_ + 1e-9
+
+
+def test_with_gaps_the_ensemble_keeps_the_smallest_residual_of_the_observed_entries():
+    # A fill made from image neighbors follows their parts, so on the filled
+    # rows a wrong segmentation can fit best; the winner is judged on what
+    # was seen. On this scene the filled rows' winner is another member.
+    lost = {"missing_fraction": 0.3, "missing_pattern": "klt"}
+    scene = make_articulated("human", noise=0.005, noise_units="extent", **lost, random_state=7)
+    gaps = read_gaps(scene.X, dim=4, share=ARTICULATED_SHARE)
+    rows, weights = gaps.filled[gaps.kept], gaps.weights[gaps.kept]
+
+    def observed_cost(model):
+        inliers = model.labels_[gaps.kept] >= 0
+        labels = model.labels_[gaps.kept][inliers]
+        return observed_total_residual(rows[inliers], weights[inliers], labels, 10, 4)
+
+    full = ArticulatedMotionClustering(10, random_state=0).fit(scene.X)
+    costs = [
+        observed_cost(ArticulatedMotionClustering(10, neighborhoods=[pair], random_state=0).fit(scene.X))
+        for pair in full.neighborhoods
+    ]
+    assert observed_cost(full) <= min(costs) + 1e-9
+    assert segmentation_error(scene.labels, full.labels_) <= 0.03
+
+
+def test_the_observed_residual_of_complete_rows_is_the_total_residual():
+    scene = make_articulated("arm", noise=1.0, random_state=0)
+    weights = np.ones_like(scene.X)
+    observed = observed_total_residual(scene.X, weights, scene.labels, 5, 4)
+    best = total_residual(scene.X, scene.labels, 5, 4)
+    # The fit's prior on the coefficients keeps it a little off the optimum.
+    assert best - 1e-9 <= observed <= best * (1 + 1e-3)
 
 
 def test_mean_image_distances():

@@ -13,7 +13,7 @@ from ..missing import (
 )
 from ..subspace import RIGID_DIM, subspace_basis
 from ._parts import OUTLIER_RMS, part_dimension, part_members
-from ._segmentation import reject_outliers
+from ._segmentation import fit_segmenter, reject_outliers
 
 
 def refine_with_gaps(X, gaps, labels, centered, origin, segmenter, rejector, subspace_dim):
@@ -41,7 +41,8 @@ def refine_with_gaps(X, gaps, labels, centered, origin, segmenter, rejector, sub
     if segmenter is None:
         return refilled, labels, dims_of
     labels = labels.copy()
-    labels[gaps.kept] = segmenter.fit(refilled[gaps.kept] + offset).labels_
+    fitted = fit_segmenter(segmenter, refilled[gaps.kept] + offset, gaps.weights[gaps.kept])
+    labels[gaps.kept] = fitted.labels_
     labels = reject_outliers(rejector, X, refilled + offset, gaps.kept, labels)
     refilled, dims_of = refill(values, gaps, labels, start, subspace_dim)
     return refilled, readmit(values, gaps, labels, refilled, dims_of), dims_of

@@ -41,8 +41,21 @@ def segment(segmenter, gaps, column):
     if segmenter is None:
         return np.where(gaps.kept, column, OUTLIER)
     labels = np.full(len(gaps.kept), OUTLIER)
-    labels[gaps.kept] = segmenter.fit(gaps.filled[gaps.kept]).labels_
+    labels[gaps.kept] = fit_segmenter(segmenter, gaps.filled[gaps.kept], gaps.weights[gaps.kept]).labels_
     return labels
+
+
+def fit_segmenter(segmenter, rows, observed):
+    """``segmenter`` fitted to the complete ``rows``, some of whose entries were filled.
+
+    An :class:`~skchain.cluster.ArticulatedMotionClustering` is also told
+    which entries were seen (``observed``, 1 where seen): a fill follows
+    the parts it was made from, so it judges its ensemble on the seen
+    entries. Any other segmenter gets the filled rows only.
+    """
+    if isinstance(segmenter, ArticulatedMotionClustering) and not observed.all():
+        return segmenter._fit_filled(rows, observed)
+    return segmenter.fit(rows)
 
 
 def reject_outliers(rejector, X, filled, kept, labels):

@@ -5,7 +5,7 @@ from ._distances import gappy_distances
 from ._gappy import GappyTrajectories, read_gaps
 from ._local import complete_locally, overlap_distances
 from ._mask import ARTICULATED_SHARE, FITTED_SHARE, SEGMENTED_SHARE, observed_frames, segmented_tracks
-from ._parts import complete_by_parts, fit_observed_subspace, observed_dimension
+from ._parts import complete_by_parts, fit_observed_subspace, observed_dimension, observed_total_residual
 from ._short import keep_fitting_short_tracks, label_short_tracks
 
 __all__ = [

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..subspace import gram_basis
 from ..utils import OBSERVED_ROUNDING
+from ._assign import observed_fit
 from ._batched import ridged, ridged_solve, weighted_grams
 
 # Rounding floor of the residual noise, relative to the values' mean square:
@@ -106,6 +107,42 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
         uncertainty = r @ uncertainty @ r.T
     completed = np.where(weights > 0, rows, coefficients @ basis.T)
     return basis, completed
+
+
+def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8):
+    """Residual energy of a segmentation on the observed entries alone.
+
+    Each segment's ``dim``-dimensional subspace is fitted to its rows'
+    observed entries (:func:`fit_observed_subspace`, ``n_iter``
+    alternations from the fill in ``rows``), and each row's residual to it
+    is measured on those entries (its coefficients refitted to them). A
+    fill made from one segmentation's parts fits that segmentation better
+    than any other, so segmentations of the same filled rows are compared
+    on this instead. A segment of ``dim`` rows or fewer costs 0, as it
+    does in :func:`~skchain.cluster._articulated._k_subspaces.total_residual`.
+
+    Parameters
+    ----------
+    rows : ndarray of shape (n_rows, n_features)
+        Complete rows: observed values where ``weights`` is 1, a fill elsewhere.
+    weights : ndarray of shape (n_rows, n_features)
+        1 where observed, 0 where filled.
+    labels : ndarray of shape (n_rows,)
+        Segment of each row, in ``range(n_clusters)``.
+    n_clusters, dim : int
+
+    Returns
+    -------
+    residual : float
+    """
+    total = 0.0
+    for k in range(n_clusters):
+        members = labels == k
+        if np.count_nonzero(members) <= dim:
+            continue
+        basis, _ = fit_observed_subspace(rows[members], weights[members], rows[members], dim, n_iter=n_iter)
+        total += float(observed_fit(rows[members], weights[members], [basis])[0].sum())
+    return total
 
 
 def complete_by_parts(X, observed, labels, start, dims):

@@ -56,11 +56,16 @@ def fit_member(graph, neighborhood, n_clusters, *, affinity=None, n_init, max_it
     return MemberFit(cost, labels, affinity, (n_neighbors, scale), plain_iter + loo_iter)
 
 
-def fit_ensemble(graph, neighborhoods, n_clusters, *, first_affinity, n_init, max_iter, random_state, n_jobs):
+def fit_ensemble(
+    graph, neighborhoods, n_clusters, *, first_affinity, n_init, max_iter, random_state, n_jobs, judge=None
+):
     """Every member's fit; the first of the smallest residuals, as a loop in member order, wins.
 
     ``first_affinity`` is the first member's affinity when already built
-    (by the choice of the number of parts), or None.
+    (by the choice of the number of parts), or None. ``judge``, when
+    given, maps a member's labels to the cost the winner is chosen by
+    instead of its residual (with gaps: the residual of the observed
+    entries, :func:`~skchain.missing.observed_total_residual`).
     """
     seeds = member_seeds(random_state, len(neighborhoods))
     fits = [
@@ -77,7 +82,8 @@ def fit_ensemble(graph, neighborhoods, n_clusters, *, first_affinity, n_init, ma
         for member, neighborhood in enumerate(neighborhoods)
     ]
     results = run_members(fits, [n_neighbors for n_neighbors, _ in neighborhoods], n_jobs)
-    return results[int(np.argmin([result.residual for result in results]))]
+    costs = [result.residual if judge is None else judge(result.labels) for result in results]
+    return results[int(np.argmin(costs))]
 
 
 def member_seeds(random_state, n_members):

@@ -10,7 +10,13 @@ from sklearn.utils._param_validation import Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from ...base import FittedAttributesMixin, SegmentColumnMixin, SubspaceScoreMixin
-from ...missing import ARTICULATED_SHARE, gappy_distances, label_short_tracks, read_gaps
+from ...missing import (
+    ARTICULATED_SHARE,
+    gappy_distances,
+    label_short_tracks,
+    observed_total_residual,
+    read_gaps,
+)
 from ...utils import (
     check_n_clusters,
     serial_if_small,
@@ -241,15 +247,34 @@ class ArticulatedMotionClustering(
         # others get -1 (skchain.missing.label_short_tracks says so).
         rows = gaps.filled[gaps.kept]
         warn_degenerate_trajectories(rows)
-        self._fit_rows(rows)
+        self._fit_rows(rows, observed=gaps.weights[gaps.kept])
         scores = self.outlier_scores_
         self.labels_ = label_short_tracks(gaps, self.labels_, self.subspaces_)
         self.outlier_scores_ = np.full(len(X), np.nan)
         self.outlier_scores_[gaps.kept] = scores
         return self
 
-    def _fit_rows(self, X):
-        """Segment complete trajectories (the whole of ``fit`` without gaps)."""
+    @_fit_context(prefer_skip_nested_validation=True)
+    def _fit_filled(self, X, observed):
+        """Segment trajectories whose gaps the caller filled; ``observed`` is 1 where seen.
+
+        The chain estimator's entry: it fills the gaps itself (and refills
+        them from its parts), and the ensemble's winner is judged on the
+        ``observed`` entries, as in :meth:`fit` with gaps.
+        """
+        X = validate_trajectories(self, X)
+        warn_degenerate_trajectories(X)
+        return self._fit_rows(X, observed=observed)
+
+    def _fit_rows(self, X, observed=None):
+        """Segment complete trajectories (the whole of ``fit`` without gaps).
+
+        ``observed`` (1 where seen, 0 where filled), when given, chooses
+        the ensemble's winner by the residual of the observed entries: a
+        fill made from image neighbors follows the parts they belong to, so
+        on the filled rows a wrong segmentation can fit better than the
+        true one.
+        """
         auto = self.n_clusters == "auto"
         if not auto:
             check_n_clusters(self.n_clusters, X.shape[0])
@@ -274,6 +299,15 @@ class ArticulatedMotionClustering(
             else:
                 self.n_clusters_ = self.n_clusters
             self._check_enough_inliers(len(graph.rows), dim)
+            judge = None
+            if observed is not None:
+                judge = partial(
+                    observed_total_residual,
+                    X[inliers],
+                    observed[inliers],
+                    n_clusters=self.n_clusters_,
+                    dim=dim,
+                )
             best = fit_ensemble(
                 graph,
                 neighborhoods,
@@ -283,6 +317,7 @@ class ArticulatedMotionClustering(
                 max_iter=self.max_iter,
                 random_state=self.random_state,
                 n_jobs=self.n_jobs,
+                judge=judge,
             )
             labels, residual = best.labels, best.residual
             if self.part_moves:
