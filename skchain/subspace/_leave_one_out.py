@@ -73,22 +73,30 @@ def leave_one_out_residuals(rows, dim, *, return_basis=False):
     numerators = np.broadcast_to(weights[:, None, :], shape)
     counted = np.broadcast_to(weights[:, None, :] > 0, shape)
     gap, terms = np.empty(shape), np.zeros(shape)
-    for step in range(_BISECTIONS):
-        mid = 0.5 * (lo + hi)
-        np.subtract(poles[None, None, :], mid[:, :, None], out=gap)
-        np.divide(numerators, gap, out=terms, where=counted)
-        # The secular function decreases across each bracket.
-        above = 1.0 - terms.sum(axis=2) > 0
-        # A step that moves no end leaves every later step the same: the
-        # brackets have shrunk to adjacent floats (after 53-54 steps on
-        # pixel data), and stopping there changes no digit.
-        if step >= _SETTLED_FROM and not np.where(above, mid != lo, mid != hi).any():
-            break
-        np.copyto(lo, mid, where=above)
-        np.copyto(hi, mid, where=~above)
-    mu = 0.5 * (lo + hi)
-    np.subtract(poles[None, None, :], mu[:, :, None], out=gap)
-    slope = np.divide(numerators, gap**2, out=np.zeros(shape), where=counted).sum(axis=2)
+    # Once a bracket has shrunk to adjacent floats its midpoint can round
+    # onto the pole that bounds it: the term is then +inf, the limit from
+    # inside the bracket, and the step moves the right end (a two-object
+    # scene's segment of 33 rows did this; its residuals equal the explicit
+    # leave-one-out ones to 1e-9).
+    with np.errstate(divide="ignore"):
+        for step in range(_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            np.subtract(poles[None, None, :], mid[:, :, None], out=gap)
+            np.divide(numerators, gap, out=terms, where=counted)
+            # The secular function decreases across each bracket.
+            above = 1.0 - terms.sum(axis=2) > 0
+            # A step that moves no end leaves every later step the same: the
+            # brackets have shrunk to adjacent floats (after 53-54 steps on
+            # pixel data), and stopping there changes no digit.
+            if step >= _SETTLED_FROM and not np.where(above, mid != lo, mid != hi).any():
+                break
+            np.copyto(lo, mid, where=above)
+            np.copyto(hi, mid, where=~above)
+        mu = 0.5 * (lo + hi)
+        np.subtract(poles[None, None, :], mu[:, :, None], out=gap)
+        # A root on its pole: infinite slope, so the row's share of it is 0,
+        # the limit (a weight that small leaves the root within a float).
+        slope = np.divide(numerators, gap**2, out=np.zeros(shape), where=counted).sum(axis=2)
     shares = np.where(valid, 1.0 / np.maximum(slope, np.finfo(float).tiny), 0.0)
     # The dim largest eigenvalues: the roots and the deflated poles (which
     # hold nothing of the row) compete.
