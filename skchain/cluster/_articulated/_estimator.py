@@ -70,7 +70,10 @@ class ArticulatedMotionClustering(
     frames are segmented with their gaps filled from their image neighbors
     (:func:`~skchain.missing.read_gaps`), every one whose observed
     coordinates outnumber ``subspace_dim``; the others, too short to tell
-    one part from another, get -1 with a warning. Above 1,000 trajectories
+    one part from another, get -1 with a warning. With gaps, step 4 keeps
+    the labeling whose parts fit the *observed* entries best (each part's
+    subspace fitted to them): a fill follows its neighbors' parts, so on
+    the filled rows a wrong labeling can fit best. Above 1,000 trajectories
     it compares each only with its nearest ones (``affinity_graph``).
 
     Read more in the :ref:`User Guide <segmentation>`.
@@ -154,7 +157,7 @@ class ArticulatedMotionClustering(
     neighborhood_ : tuple
         The winning (neighbors, scale) pair.
     residual_ : float
-        Its total squared residual.
+        Its total squared residual (of the segmented rows, gaps filled).
     n_iter_ : int
         Its rounds of k-subspaces (both stages).
     subspaces_ : list of ndarray of shape (n_features, subspace_dim)
