@@ -191,6 +191,29 @@ def test_a_rejected_track_rejoins_its_part_past_a_part_of_too_few_tracks(n_small
     assert np.array_equal(found[1:], labels[1:])
 
 
+def test_the_chain_tells_its_segmenter_which_entries_it_filled(monkeypatch):
+    # Both segmentations (of the neighbors' fill and of the parts' refill)
+    # judge the ensemble on the entries seen; complete tracks take plain fit.
+    calls = []
+    original = ArticulatedMotionClustering._fit_filled
+
+    def recording(self, X, observed):
+        calls.append((X.copy(), observed.copy()))
+        return original(self, X, observed)
+
+    monkeypatch.setattr(ArticulatedMotionClustering, "_fit_filled", recording)
+    scene = make_articulated("arm", noise=1.0, missing_fraction=0.3, random_state=0)
+    KinematicChainEstimator(n_clusters=5, random_state=0).fit(scene.X)
+    assert len(calls) == 2
+    seen = ~np.isnan(scene.X)  # every track is long enough to be segmented
+    for rows, observed in calls:
+        assert np.array_equal(observed > 0, seen)
+        assert np.allclose(rows[seen], scene.X[seen])
+    complete = make_articulated("arm", noise=1.0, random_state=0).X
+    KinematicChainEstimator(n_clusters=5, random_state=0).fit(complete)
+    assert len(calls) == 2
+
+
 def test_nothing_long_enough_is_a_clear_error():
     X = np.full((5, 40), np.nan)
     X[:, :4] = np.arange(20.0).reshape(5, 4)
