@@ -69,6 +69,20 @@ def test_with_gaps_the_ensemble_keeps_the_smallest_residual_of_the_observed_entr
     assert segmentation_error(scene.labels, full.labels_) <= 0.03
 
 
+def test_the_observed_residual_caches_each_segment_once():
+    scene = make_articulated("arm", noise=1.0, missing_fraction=0.3, random_state=0)
+    gaps = read_gaps(scene.X, dim=4, share=ARTICULATED_SHARE)
+    rows, weights = gaps.filled[gaps.kept], gaps.weights[gaps.kept]
+    labels = scene.labels[gaps.kept]
+    moved = labels.copy()
+    moved[np.flatnonzero(labels == 0)[:3]] = 1  # parts 2-4 stay as they are
+    cache = {}
+    for case in (labels, moved):
+        plain = observed_total_residual(rows, weights, case, 5, 4)
+        assert observed_total_residual(rows, weights, case, 5, 4, cache=cache) == plain
+    assert len(cache) == 7
+
+
 def test_the_observed_residual_of_complete_rows_is_the_total_residual():
     scene = make_articulated("arm", noise=1.0, random_state=0)
     weights = np.ones_like(scene.X)

@@ -109,7 +109,7 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     return basis, completed
 
 
-def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8):
+def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8, cache=None):
     """Residual energy of a segmentation on the observed entries alone.
 
     Each segment's ``dim``-dimensional subspace is fitted to its rows'
@@ -130,6 +130,11 @@ def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8)
     labels : ndarray of shape (n_rows,)
         Segment of each row, in ``range(n_clusters)``.
     n_clusters, dim : int
+    cache : dict, default=None
+        Each segment's residual by its members, kept across calls on the
+        same ``rows``: segmentations compared with one another share most
+        of their segments (the five ensemble members of a 10-part person
+        with gaps had 10-15 distinct segments of 50).
 
     Returns
     -------
@@ -137,11 +142,18 @@ def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8)
     """
     total = 0.0
     for k in range(n_clusters):
-        members = labels == k
-        if np.count_nonzero(members) <= dim:
+        members = np.flatnonzero(labels == k)
+        if members.size <= dim:
             continue
-        basis, _ = fit_observed_subspace(rows[members], weights[members], rows[members], dim, n_iter=n_iter)
-        total += float(observed_fit(rows[members], weights[members], [basis])[0].sum())
+        key = members.tobytes()
+        energy = None if cache is None else cache.get(key)
+        if energy is None:
+            part, seen = rows[members], weights[members]
+            basis, _ = fit_observed_subspace(part, seen, part, dim, n_iter=n_iter)
+            energy = float(observed_fit(part, seen, [basis])[0].sum())
+            if cache is not None:
+                cache[key] = energy
+        total += energy
     return total
 
 

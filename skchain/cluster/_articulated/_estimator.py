@@ -310,6 +310,7 @@ class ArticulatedMotionClustering(
                     observed[inliers],
                     n_clusters=self.n_clusters_,
                     dim=dim,
+                    cache={},
                 )
             best = fit_ensemble(
                 graph,
