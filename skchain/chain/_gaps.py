@@ -11,7 +11,7 @@ from ..missing import (
     observed_dimension,
     observed_residuals,
 )
-from ..subspace import RIGID_DIM, subspace_basis
+from ..subspace import RIGID_DIM, subspace_basis, too_small_for_subspace
 from ._parts import OUTLIER_RMS, part_dimension, part_members
 from ._segmentation import fit_segmenter, reject_outliers
 
@@ -102,7 +102,9 @@ def readmit(values, gaps, labels, centered, dims_of):
     rejected = np.flatnonzero(gaps.kept & (labels < 0))
     # A part of no more tracks than its dimension fits them exactly: it has
     # no subspace to judge by, nor a spread of its own to set the limit.
-    parts = [(label, members) for label, members in part_members(labels) if members.sum() > dims_of[label]]
+    sizes = too_small_for_subspace(labels, dims_of)
+    small = set(sizes.segments[sizes.too_small].tolist())
+    parts = [(label, members) for label, members in part_members(labels) if label not in small]
     if rejected.size == 0 or not parts:
         return labels
     weights = gaps.weights
