@@ -97,6 +97,19 @@ def test_mean_image_distances():
     np.testing.assert_allclose(mean_image_distances(X), [[0, 7.5], [7.5, 0]])
 
 
+@pytest.mark.parametrize("n_tracks", [1, 63, 64, 65, 130])
+def test_mean_image_distances_in_blocks_are_the_pairwise_means(n_tracks):
+    # Blocks of rows against the columns from their first row on: every
+    # pair, across block edges, must equal its direct mean, and the matrix
+    # must be exactly symmetric.
+    X = np.random.default_rng(n_tracks).normal(size=(n_tracks, 14)) * 50
+    points = X.reshape(n_tracks, -1, 2)
+    direct = np.linalg.norm(points[:, None] - points[None], axis=3).mean(axis=2)
+    distances = mean_image_distances(X)
+    np.testing.assert_allclose(distances, direct, rtol=1e-12, atol=1e-9)
+    np.testing.assert_array_equal(distances, distances.T)
+
+
 def test_k_subspaces_reseeds_a_starved_segment():
     scene = make_articulated("arm", random_state=3)
     merged = np.where(scene.labels == 4, 3, scene.labels)  # parts 3 and 4 merged

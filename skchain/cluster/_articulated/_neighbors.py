@@ -5,25 +5,51 @@ import numpy as np
 from ...subspace import gram_basis, rank_from_singular_values, residuals_to_subspace
 from .._sparse_graph import nearest_rows, self_first
 
+# Rows of the distance matrix computed per block: a block's buffers (three
+# arrays of _DISTANCE_BLOCK x n_samples) stay in cache across the frames.
+_DISTANCE_BLOCK = 64
+
 
 def mean_image_distances(X):
-    """Mean image distance between every pair of trajectories, over the frames."""
+    """Mean image distance between every pair of trajectories, over the frames.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.cluster._articulated._neighbors import mean_image_distances
+    >>> X = np.array([[0.0, 0.0, 0.0, 0.0], [3.0, 4.0, 0.0, 1.0]])
+    >>> mean_image_distances(X)
+    array([[0., 3.],
+           [3., 0.]])
+    """
     points = X.reshape(X.shape[0], -1, 2)
-    n = X.shape[0]
-    distances = np.zeros((n, n))
-    dx, dy = np.empty((n, n)), np.empty((n, n))
-    # Frame by frame keeps the memory at n^2 instead of n^2 * n_frames; the
-    # in-place square root of the squares runs several times faster than
-    # np.hypot and allocates nothing per frame.
-    for frame in range(points.shape[1]):
-        x, y = points[:, frame, 0], points[:, frame, 1]
-        np.subtract.outer(x, x, out=dx)
-        np.subtract.outer(y, y, out=dy)
-        np.multiply(dx, dx, out=dx)
-        np.multiply(dy, dy, out=dy)
-        dx += dy
-        distances += np.sqrt(dx, out=dx)
-    return distances / points.shape[1]
+    n, n_frames = points.shape[:2]
+    xs = np.ascontiguousarray(points[:, :, 0].T)
+    ys = np.ascontiguousarray(points[:, :, 1].T)
+    distances = np.empty((n, n))
+    width = min(_DISTANCE_BLOCK, n)
+    buffers = [np.empty(width * n) for _ in range(3)]
+    # One block of rows at a time, against the columns from its first row
+    # on (the matrix is symmetric, and (a - b)**2 == (b - a)**2 exactly),
+    # frame by frame: the memory stays at n^2, the block's buffers in
+    # cache, and the in-place square root of the squares runs several times
+    # faster than np.hypot and allocates nothing per frame.
+    for start in range(0, n, width):
+        stop = min(start + width, n)
+        shape = (stop - start, n - start)
+        dx, dy, total = (buffer[: shape[0] * shape[1]].reshape(shape) for buffer in buffers)
+        total[...] = 0.0
+        for frame in range(n_frames):
+            x, y = xs[frame], ys[frame]
+            np.subtract.outer(x[start:stop], x[start:], out=dx)
+            np.subtract.outer(y[start:stop], y[start:], out=dy)
+            np.multiply(dx, dx, out=dx)
+            np.multiply(dy, dy, out=dy)
+            dx += dy
+            total += np.sqrt(dx, out=dx)
+        distances[start:stop, start:] = total
+        distances[start:, start:stop] = total.T
+    return distances / n_frames
 
 
 def image_order(image_distances):
