@@ -20,6 +20,7 @@ Two rescues keep it well-posed where the data say little:
 """
 
 import numpy as np
+from scipy.linalg import eigh
 
 from ..subspace import gram_basis
 from ..utils import OBSERVED_ROUNDING
@@ -66,12 +67,7 @@ def fit_observed_subspace(rows, weights, start, dim, *, n_iter=30):
     True
     """
     dim = int(min(dim, *rows.shape))
-    # The start's leading directions: for a part of more tracks than
-    # coordinates (thousands of tracks), from the small Gram matrix.
-    if rows.shape[0] > rows.shape[1]:
-        basis = gram_basis(start, dim)
-    else:
-        basis = np.linalg.svd(start, full_matrices=False)[2][:dim].T  # (n_features, dim)
+    basis = _leading_directions(start, dim)
     values = np.where(weights > 0, rows, 0.0)
     weighted_values = weights * values
     n_observed = weights.sum()
@@ -155,6 +151,24 @@ def observed_total_residual(rows, weights, labels, n_clusters, dim, *, n_iter=8,
                 cache[key] = energy
         total += energy
     return total
+
+
+def _leading_directions(rows, dim):
+    """An orthonormal basis of the span of the ``dim`` leading right singular vectors of ``rows``.
+
+    Where the alternations start. From the smaller Gram matrix: for rows
+    taller than wide, :func:`~skchain.subspace.gram_basis`; otherwise the
+    ``dim`` leading eigenvectors of ``rows @ rows.T`` (LAPACK computes
+    those alone), mapped onto the features and orthonormalized. A full SVD
+    of a part's few hundred rows cost about a third of a whole fit. QR
+    keeps the columns orthonormal where a direction has no energy (exact
+    data of lower rank), where dividing by its singular value would not.
+    """
+    if rows.shape[0] > rows.shape[1]:
+        return gram_basis(rows, dim)
+    n_rows = rows.shape[0]
+    _, vectors = eigh(rows @ rows.T, subset_by_index=[n_rows - dim, n_rows - 1])
+    return np.linalg.qr(rows.T @ vectors[:, ::-1])[0]
 
 
 def complete_by_parts(X, observed, labels, start, dims):
