@@ -20,7 +20,6 @@ Two rescues keep it well-posed where the data say little:
 """
 
 import numpy as np
-from scipy.linalg import eigh
 
 from ..subspace import gram_basis
 from ..utils import OBSERVED_ROUNDING
@@ -158,17 +157,18 @@ def _leading_directions(rows, dim):
 
     Where the alternations start. From the smaller Gram matrix: for rows
     taller than wide, :func:`~skchain.subspace.gram_basis`; otherwise the
-    ``dim`` leading eigenvectors of ``rows @ rows.T`` (LAPACK computes
-    those alone), mapped onto the features and orthonormalized. A full SVD
-    of a part's few hundred rows cost about a third of a whole fit. QR
+    ``dim`` leading eigenvectors of ``rows @ rows.T``, mapped onto the
+    features and orthonormalized: half the cost of the SVD of a part's few
+    hundred rows, which was a third of a whole fit. QR
     keeps the columns orthonormal where a direction has no energy (exact
     data of lower rank), where dividing by its singular value would not.
     """
     if rows.shape[0] > rows.shape[1]:
         return gram_basis(rows, dim)
-    n_rows = rows.shape[0]
-    _, vectors = eigh(rows @ rows.T, subset_by_index=[n_rows - dim, n_rows - 1])
-    return np.linalg.qr(rows.T @ vectors[:, ::-1])[0]
+    # NumPy's eigh, not SciPy's: the two link separate BLAS thread pools,
+    # and switching between them in the alternations slowed NumPy's products.
+    _, vectors = np.linalg.eigh(rows @ rows.T)
+    return np.linalg.qr(rows.T @ vectors[:, : -dim - 1 : -1])[0]
 
 
 def complete_by_parts(X, observed, labels, start, dims):
