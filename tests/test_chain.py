@@ -293,3 +293,27 @@ def test_refill_is_complete_by_parts_with_a_given_dimension():
     assert dims_of == dict.fromkeys(range(5), 4)
     expected = complete_by_parts(scene.X, gaps.observed, scene.labels, gaps.filled, dims_of)
     np.testing.assert_array_equal(refilled, expected)
+
+
+def test_gappy_link_statistics_do_not_depend_on_the_label_numbers():
+    # With gaps the axis test draws its noise reference row by row; the
+    # same parts under other label numbers must give every link the same
+    # statistic.
+    scene = make_articulated("arm", noise=1.0, missing_fraction=0.3, random_state=2)
+    renumber = np.array([3, 0, 4, 1, 2])
+    statistics = []
+    for labels in (scene.labels, renumber[scene.labels]):
+        model = KinematicChainEstimator(segmenter="precomputed").fit(np.column_stack([scene.X, labels]))
+        back = {int(label): int(np.flatnonzero(renumber == label)[0]) for label in model.segments_}
+        if labels is scene.labels:
+            back = {int(label): int(label) for label in model.segments_}
+        statistics.append(
+            {
+                frozenset((back[a], back[b])): edge["axis_statistic"]
+                for chain in model.chains_
+                for a, b, edge in chain.edges(data=True)
+            }
+        )
+    assert statistics[0].keys() == statistics[1].keys() and len(statistics[0]) == 4
+    for link, value in statistics[0].items():
+        assert statistics[1][link] == pytest.approx(value, rel=1e-9)

@@ -102,10 +102,14 @@ def describe_links(chains, parts, centered, located, weights, axis_cutoff):
     """
     for chain in chains:
         for a, b, edge in chain.edges(data=True):
+            # With gaps the test's noise reference is drawn row by row, so
+            # the parts go in the order of their first tracks: renumbering
+            # the labels must not change a link's statistic.
             part_a, part_b = parts[a], parts[b]
-            pair = None if weights is None else np.vstack([weights[part_a.members], weights[part_b.members]])
+            first, second = sorted((part_a, part_b), key=lambda part: int(np.argmax(part.members)))
+            pair = None if weights is None else np.vstack([weights[first.members], weights[second.members]])
             edge["axis_statistic"] = axis_statistic(
-                centered[part_a.members], centered[part_b.members], part_a.basis, part_b.basis, pair
+                centered[first.members], centered[second.members], first.basis, second.basis, pair
             )
             edge["type"] = "axis" if edge["axis_statistic"] < axis_cutoff else "joint"
             edge["position"], axis_points = link_position(
