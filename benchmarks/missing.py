@@ -183,26 +183,28 @@ def affine_fit_rms(X, labels, n_frames=None):
 
 def kt3dmoseg(path, out=None, windows=(8,)):
     from skchain.cluster import ArticulatedMotionClustering
+    from skchain.cluster._windows import auto_window
     from skchain.datasets import load_kt3dmoseg
 
     clips = load_kt3dmoseg(path)
     print(
         f"KT3DMoSeg ({len(clips)} clips), k given: misclassification over all labelled tracks "
         f"(-1 counts as wrong) of LocalSubspaceClustering (LSA) over the whole clip and over "
-        f"windows of {windows[0]} frames and longer (LSA-w), and of ArticulatedMotionClustering "
+        f"windows of {windows[0]} frames and longer (LSA-w; auto: the window that "
+        f"window='auto' takes), and of ArticulatedMotionClustering "
         f"(AMC); the true motions' affine-camera fit (worst motion's RMS residual, px) over all "
         f"frames and over the first 5"
     )
     header = (
         f"  {'clip':<14} {'half':>8} {'frames':>6} {'tracks':>6} {'missing':>7} {'k':>2} "
-        f"{'LSA':>7} {'-1':>6} {'LSA-w':>7} {'-1':>6} {'AMC':>7} {'affine':>7} {'5 fr.':>6}"
+        f"{'LSA':>7} {'-1':>6} {'LSA-w':>7} {'-1':>6} {'auto':>4} {'AMC':>7} {'affine':>7} {'5 fr.':>6}"
     )
     print(header)
     results = []
     for clip in clips:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            lsa = LocalSubspaceClustering(clip.n_motions, random_state=0).fit(clip.X).labels_
+            lsa = LocalSubspaceClustering(clip.n_motions, window=None, random_state=0).fit(clip.X).labels_
             by_window = {
                 window: LocalSubspaceClustering(clip.n_motions, window=window, random_state=0)
                 .fit(clip.X)
@@ -221,6 +223,8 @@ def kt3dmoseg(path, out=None, windows=(8,)):
             "lsa": segmentation_error(clip.labels, lsa),
             "unlabeled": np.mean(lsa < 0),
             "lsa_window": segmentation_error(clip.labels, lsa_window),
+            # The window the default (window="auto") takes on this clip.
+            "auto": auto_window(clip.X),
             "unlabeled_window": np.mean(lsa_window < 0),
             "by_window": {w: segmentation_error(clip.labels, labels) for w, labels in by_window.items()},
             "amc": segmentation_error(clip.labels, amc),
@@ -232,7 +236,8 @@ def kt3dmoseg(path, out=None, windows=(8,)):
             f"  {row['clip']:<14} {row['half']:>8} {row['frames']:>6} {row['tracks']:>6} "
             f"{100 * row['missing']:6.1f}% {row['k']:>2} {100 * row['lsa']:6.2f}% "
             f"{100 * row['unlabeled']:5.1f}% {100 * row['lsa_window']:6.2f}% "
-            f"{100 * row['unlabeled_window']:5.1f}% {100 * row['amc']:6.2f}% {row['affine']:6.2f} "
+            f"{100 * row['unlabeled_window']:5.1f}% {'-' if row['auto'] is None else row['auto']:>4} "
+            f"{100 * row['amc']:6.2f}% {row['affine']:6.2f} "
             f"{row['affine_5']:6.2f}",
             flush=True,
         )
@@ -266,7 +271,7 @@ def kt3dmoseg(path, out=None, windows=(8,)):
 
 def _write_kt3dmoseg_table(out, results, summary):
     """The per-clip table as reStructuredText, for docs/benchmarks.rst to include."""
-    columns = ("clip", "half", "frames", "tracks", "missing", "k", "LSA", "-1", "LSA-w", "-1", "AMC")
+    columns = ("clip", "half", "frames", "tracks", "missing", "k", "LSA", "-1", "LSA-w", "-1", "auto", "AMC")
     columns += ("affine px", "5 frames")
     cells = [
         (
@@ -280,6 +285,7 @@ def _write_kt3dmoseg_table(out, results, summary):
             f"{100 * r['unlabeled']:.1f}%",
             f"{100 * r['lsa_window']:.1f}%",
             f"{100 * r['unlabeled_window']:.1f}%",
+            "-" if r.get("auto") is None else str(r["auto"]),
             f"{100 * r['amc']:.1f}%",
             f"{r['affine']:.2f}",
             f"{r['affine_5']:.2f}",
@@ -299,6 +305,7 @@ def _write_kt3dmoseg_table(out, results, summary):
                 f"{100 * np.mean([r['unlabeled'] for r in rows]):.1f}%",
                 f"{100 * np.mean([r['lsa_window'] for r in rows]):.1f}%",
                 f"{100 * np.mean([r['unlabeled_window'] for r in rows]):.1f}%",
+                f"{sum(r.get('auto') is not None for r in rows)} of {len(rows)}",
                 f"{100 * np.mean([r['amc'] for r in rows]):.1f}%",
                 f"{np.nanmedian([r['affine'] for r in rows]):.2f}",
                 f"{np.nanmedian([r['affine_5'] for r in rows]):.2f}",

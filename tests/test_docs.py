@@ -243,13 +243,13 @@ def test_the_missing_data_benchmark_measures_the_affine_fit_and_writes_its_table
     assert all(0.5 < r < 1.5 for r in missing.affine_fit_rms(X, labels, n_frames=5))
     row = dict(
         clip="Seq001_Clip01", half="tuning", frames=20, tracks=300, missing=0.3, k=2,
-        lsa=0.125, unlabeled=0.01, lsa_window=0.0625, unlabeled_window=0.0, amc=0.25, affine=2.5,
-        affine_5=0.5,
+        lsa=0.125, unlabeled=0.01, lsa_window=0.0625, unlabeled_window=0.0, auto=8, amc=0.25,
+        affine=2.5, affine_5=0.5,
     )  # fmt: skip
     missing._write_kt3dmoseg_table(tmp_path, [row], [("all", [row])])
     table = (tmp_path / "kt3dmoseg.rst").read_text()
     assert "Seq001_Clip01" in table and "12.5%" in table and "2.50" in table and "mean, all" in table
-    assert "LSA-w" in table and "6.2%" in table
+    assert "LSA-w" in table and "6.2%" in table and "1 of 1" in table
 
 
 def test_the_readme_examples_print_what_the_readme_says(in_tmp_path, capsys):

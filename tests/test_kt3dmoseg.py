@@ -105,7 +105,7 @@ def test_local_subspace_clustering_labels_the_short_real_tracks(kt3dmoseg_path):
     for clip in load_kt3dmoseg(kt3dmoseg_path):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            labels = LocalSubspaceClustering(clip.n_motions, random_state=0).fit(clip.X).labels_
+            labels = LocalSubspaceClustering(clip.n_motions, window=None, random_state=0).fit(clip.X).labels_
         errors.append(segmentation_error(clip.labels, labels))
         unlabeled.append(np.mean(labels < 0))
         # Every track is seen in at least 5 frames (10 coordinates against a
@@ -120,6 +120,8 @@ def test_windows_of_frames_segment_the_perspective_clips(kt3dmoseg_path):
     # Measured with window=8: 15.6% mean misclassification (tuning half
     # 13.6%, held-out half 17.5%), one track left -1 (never seen), against
     # 27.2% and 2.5% over the whole clip (benchmarks/missing.py --kt3dmoseg).
+    # window="auto" takes those windows on every clip: its tracks are born
+    # and lost (15-54% of the entries unobserved, none in holes).
     import warnings
 
     from skchain import LocalSubspaceClustering
@@ -129,7 +131,8 @@ def test_windows_of_frames_segment_the_perspective_clips(kt3dmoseg_path):
     for clip in load_kt3dmoseg(kt3dmoseg_path):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            model = LocalSubspaceClustering(clip.n_motions, window=8, random_state=0).fit(clip.X)
+            model = LocalSubspaceClustering(clip.n_motions, window="auto", random_state=0).fit(clip.X)
+        assert model.window_ == 8
         errors.append(segmentation_error(clip.labels, model.labels_))
         unlabeled.append(np.mean(model.labels_ < 0))
     assert np.mean(errors) < 0.18

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from skchain import LocalSubspaceClustering
-from skchain.cluster._windows import sliding_windows
+from skchain.cluster._windows import AUTO_WINDOW, auto_window, sliding_windows
 from skchain.datasets import make_rigid_motions
 from skchain.metrics import segmentation_error
 
@@ -157,3 +157,44 @@ def test_a_fit_without_windows_leaves_no_window_count_behind():
     assert hasattr(model, "n_windows_")
     model.set_params(window=None).fit(X)
     assert not hasattr(model, "n_windows_")
+
+
+def _lose(X, unseen):
+    X = X.copy()
+    X[np.repeat(unseen, 2, axis=1)] = np.nan
+    return X
+
+
+def test_auto_slides_windows_only_where_tracks_are_born_and_lost():
+    X, _ = make_rigid_motions(n_motions=2, n_points=50, n_frames=30, random_state=0)
+    frame = np.arange(30)
+    rng = np.random.default_rng(0)
+    born = rng.integers(0, 15, len(X))[:, None]
+    lost = born + rng.integers(8, 16, len(X))[:, None]
+    tracker = _lose(X, (frame < born) | (frame >= lost))
+    assert auto_window(tracker) == AUTO_WINDOW
+    # Gaps inside tracks: random entries, or a stretch lost and found.
+    assert auto_window(_lose(X, rng.uniform(size=(len(X), 30)) < 0.3)) is None
+    assert auto_window(_lose(X, (frame >= born) & (frame < born + 10))) is None
+    # Complete, a few tracks found late (under a tenth of the entries), no
+    # trajectories (odd columns), a clip of one window, a track never seen.
+    assert auto_window(X) is None
+    assert auto_window(_lose(X, (frame < 10) & (np.arange(len(X)) < 10)[:, None])) is None
+    assert auto_window(np.hstack([X, X[:, :1]])) is None
+    assert auto_window(tracker[:, : 2 * AUTO_WINDOW]) is None
+    never = X.copy()
+    never[0] = np.nan
+    assert auto_window(never) is None
+
+
+def test_auto_window_is_the_whole_clip_or_windows_as_the_tracks_say():
+    X, labels = _approaching_objects(0, n_points=150, life=10)
+    auto = LocalSubspaceClustering(2, window="auto", random_state=0).fit(X)
+    windowed = LocalSubspaceClustering(2, window=AUTO_WINDOW, random_state=0).fit(X)
+    assert auto.window_ == AUTO_WINDOW
+    np.testing.assert_array_equal(auto.labels_, windowed.labels_)
+    complete, _ = make_rigid_motions(n_motions=2, random_state=0)
+    model = LocalSubspaceClustering(2, window="auto", random_state=0).fit(complete)
+    assert model.window_ is None and not hasattr(model, "n_windows_")
+    assert LocalSubspaceClustering(2, random_state=0).fit(X).window_ is None
+    assert LocalSubspaceClustering(2, window=5, random_state=0).fit(complete).window_ == 5

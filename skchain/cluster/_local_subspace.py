@@ -24,6 +24,7 @@ from ._sparse_graph import AFFINITY_GRAPHS, use_sparse
 from ._spectral import ASSIGN_LABELS, assign_labels, spectral_embedding
 from ._windows import (
     SHORTEST_WINDOW,
+    auto_window,
     shorter_windows,
     sliding_windows,
     vote_by_affinity,
@@ -142,7 +143,7 @@ class LocalSubspaceClustering(
     refine_ratio : float, default=2.0
         How much better, in robust standard deviations, another segment
         must fit a row for ``refine="ratio"`` to move it.
-    window : int or None, default=None
+    window : int, "auto" or None, default=None
         For trajectories under a perspective camera, or tracks born and
         lost mid-clip: sum the affinity (steps 1-3) over sliding windows of
         ``window`` frames, twice as many, four times, ... and the whole
@@ -157,7 +158,18 @@ class LocalSubspaceClustering(
         misclassification from 27.2% to 15.6% (``benchmarks/missing.py``);
         on Hopkins 155 (affine, complete) it gives 1.46% against 1.11%, at
         7 times the cost. None segments the whole clip. Needs trajectories
-        (an even number of columns).
+        (an even number of columns). ``"auto"`` slides windows of 8 frames
+        where tracks are born and lost mid-clip (at least half of the
+        unobserved entries lie before a track's first observed frame or
+        after its last, as a tracker's losses do) and segments the whole
+        clip otherwise: complete rows, a few tracks lost (under 10% of the
+        entries unobserved), gaps inside tracks (entries lost at
+        random, occlusions that end, where few tracks are seen through a
+        whole window), clips of 8 frames or fewer, rows that are not
+        trajectories. ``window_`` says which. Windows cost one affinity
+        each: 10-15 times the whole clip's time on KT3DMoSeg's 10-20
+        frames, about 50 times on 60 frames (45 windows), which is why
+        ``"auto"`` is not the default.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means. Pass an int for reproducible results.
     n_jobs : int, default=None
@@ -182,8 +194,11 @@ class LocalSubspaceClustering(
     local_dim_ : int
         Dimension of the local subspaces actually used (with ``window``,
         the smallest over the windows).
+    window_ : int or None
+        The shortest windows used, in frames; None for the whole clip
+        (``window`` itself unless it is ``"auto"``).
     n_windows_ : ndarray of shape (n_samples,)
-        With ``window``: the windows each row took part in (0: labelled on
+        With windows: the windows each row took part in (0: labelled on
         its observed frames afterwards). Absent otherwise.
     subspaces_ : list of ndarray of shape (n_features, segment_dim)
         Orthonormal basis of the directions of each segment's affine
@@ -259,7 +274,7 @@ class LocalSubspaceClustering(
         "affinity_graph": [StrOptions(set(AFFINITY_GRAPHS))],
         "n_candidates": [Interval(Integral, 1, None, closed="left"), None],
         "refine": [StrOptions(set(REFINE_MODES)), None],
-        "window": [Interval(Integral, 2, None, closed="left"), None],
+        "window": [Interval(Integral, 2, None, closed="left"), StrOptions({"auto"}), None],
         "segment_dim": [Interval(Integral, 1, None, closed="left")],
         "refine_ratio": [Interval(Real, 1, None, closed="left")],
         "random_state": ["random_state"],
@@ -327,8 +342,9 @@ class LocalSubspaceClustering(
             The fitted estimator.
         """
         X = validate_rows(self, X, min_samples=2)
-        if self.window is not None:
-            return self._fit_windows(X)
+        self.window_ = auto_window(X) if self.window == "auto" else self.window
+        if self.window_ is not None:
+            return self._fit_windows(X, self.window_)
         if hasattr(self, "n_windows_"):  # from an earlier fit with windows
             del self.n_windows_
         if not np.isnan(X).any():
@@ -395,13 +411,13 @@ class LocalSubspaceClustering(
                 random_state=self.random_state,
             )
 
-    def _fit_windows(self, X):
-        """Segment by the affinity summed over sliding windows of frames (``window``)."""
-        check_even_columns(X, hint=f" window={self.window} slides over frames; or pass window=None.")
+    def _fit_windows(self, X, window):
+        """Segment by the affinity summed over sliding windows of ``window`` frames and longer."""
+        check_even_columns(X, hint=f" window={window} slides over frames; or pass window=None.")
         n_frames = X.shape[1] // 2
-        if self.window > n_frames:
+        if window > n_frames:
             raise ValueError(
-                f"window={self.window} frames, but X has {n_frames} frames "
+                f"window={window} frames, but X has {n_frames} frames "
                 f"({X.shape[1]} columns). Pass a window of at most {n_frames} frames, "
                 f"or window=None for the whole clip."
             )
@@ -431,12 +447,12 @@ class LocalSubspaceClustering(
 
         # Local subspaces need neighbors; a tiny input is all one window has.
         min_rows = min(self.n_neighbors + 2, X.shape[0])
-        windows = sliding_windows(n_frames, self.window)
+        windows = sliding_windows(n_frames, window)
 
         def summed(rank, n_clusters):
             ranks.clear()  # the projections of this affinity only
             local_dims.clear()
-            with self._stage(f"affinity over {len(windows)} windows of {self.window}-{n_frames} frames"):
+            with self._stage(f"affinity over {len(windows)} windows of {window}-{n_frames} frames"):
                 return windowed_affinity(
                     X,
                     windows,
@@ -466,7 +482,7 @@ class LocalSubspaceClustering(
         # (on KT3DMoSeg's tuning half 13.6% misclassified, against 15.1%
         # judged against the whole-clip subspaces, which perspective bends).
         if not seen.all():
-            short = shorter_windows(n_frames, self.window)
+            short = shorter_windows(n_frames, window)
             with self._stage(
                 f"{np.count_nonzero(~seen)} tracks in no window, over {len(short)} shorter windows"
             ):
@@ -545,7 +561,7 @@ class LocalSubspaceClustering(
         if np.count_nonzero(seen) < needed:
             raise ValueError(
                 f"Only {np.count_nonzero(seen)} trajectories are seen in every frame of a "
-                f"window of {self.window} frames or more (with at least "
+                f"window of {self.window_} frames or more (with at least "
                 f"{self.n_neighbors + 2} trajectories in it) or kept for the whole clip; "
                 f"{needed} are needed. Pass a shorter window, or fewer n_neighbors."
             )

@@ -24,6 +24,61 @@ WINDOW_STRIDE_SHARE = 0.25
 SHORTEST_WINDOW = 3
 
 
+# window="auto": the shortest windows, in frames. Chosen on KT3DMoSeg's
+# tuning half (6-10 did about as well; docs/benchmarks.rst).
+AUTO_WINDOW = 8
+
+# window="auto" slides windows when at least this share of the unobserved
+# entries lie before a track's first observed frame or after its last:
+# tracks born and lost, as a tracker's are. Gaps inside tracks (entries
+# lost at random, occlusions that end) leave few tracks seen through a
+# whole window, and the whole clip serves them better.
+BORN_AND_LOST_SHARE = 0.5
+
+# ... and at least this share of the seen tracks' entries is unobserved: a
+# few tracks found late are labelled on their frames by the whole clip's
+# segments, at a seventh of the windows' cost.
+AUTO_MISSING_SHARE = 0.1
+
+
+def auto_window(X):
+    """The ``window`` that ``window="auto"`` stands for on ``X``: ``AUTO_WINDOW`` or None.
+
+    Windows of ``AUTO_WINDOW`` frames when tracks are born and lost
+    mid-clip (at least ``AUTO_MISSING_SHARE`` of the entries unobserved, and
+    at least ``BORN_AND_LOST_SHARE`` of those outside each track's first to
+    last observed frame) and the clip is longer than one window; None (the whole clip) for complete rows, rows
+    that are not trajectories (an odd number of columns), and gaps inside
+    tracks. Tracks never seen are left out.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skchain.cluster._windows import auto_window
+    >>> X = np.ones((4, 24))
+    >>> print(auto_window(X))
+    None
+    >>> X[:2, :8] = np.nan  # two tracks found in frame 4
+    >>> auto_window(X)
+    8
+    >>> X = np.ones((4, 24))
+    >>> X[:2, 8:16] = np.nan  # two tracks lost in frames 4-7 and found again
+    >>> print(auto_window(X))
+    None
+    """
+    if X.shape[1] % 2 or X.shape[1] // 2 <= AUTO_WINDOW:
+        return None
+    seen = ~np.isnan(X).reshape(X.shape[0], -1, 2).any(axis=2)
+    # A track never seen says nothing about how the tracker loses points.
+    seen = seen[seen.any(axis=1)]
+    n_missing = seen.size - np.count_nonzero(seen)
+    if n_missing == 0 or n_missing < AUTO_MISSING_SHARE * seen.size:
+        return None
+    # Frames before the first observed one and after the last.
+    outside = seen.argmax(axis=1) + seen[:, ::-1].argmax(axis=1)
+    return AUTO_WINDOW if outside.sum() >= BORN_AND_LOST_SHARE * n_missing else None
+
+
 def sliding_windows(n_frames, window):
     """``(start, length)`` of every window: lengths ``window``, twice it, ... and the whole clip.
 
