@@ -628,3 +628,21 @@ def test_the_chi_square_bound_refuses_one_track_in_a_thousand_at_any_length():
     assert not too_short.any()
     for short in (dof[:, 0] <= 5, dof[:, 0] >= 40):  # as fair to short tracks as to long ones
         assert 0.0003 < refused[short].mean() < 0.003
+
+
+@pytest.mark.parametrize("shape", [(30, 80), (80, 30), (6, 40)])
+def test_the_alternations_start_from_the_leading_directions(shape):
+    from skchain.missing._parts import _leading_directions
+    from skchain.subspace import principal_angles, subspace_basis
+
+    rng = np.random.default_rng(0)
+    rows = rng.normal(size=(shape[0], 3)) @ rng.normal(size=(3, shape[1])) * 10
+    noisy = rows + 0.01 * rng.normal(size=shape)
+    basis = _leading_directions(noisy, 3)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(3), atol=1e-12)
+    assert np.max(principal_angles(basis, subspace_basis(noisy, 3))) < 1e-6
+    # Exact rows of rank 3 asked for 5 directions: still orthonormal, and
+    # the row space is among them.
+    basis = _leading_directions(rows, 5)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(5), atol=1e-10)
+    assert np.max(np.abs(rows - (rows @ basis) @ basis.T)) < 1e-8 * np.abs(rows).max()

@@ -37,7 +37,7 @@ BORN_AND_LOST_SHARE = 0.5
 
 # ... and at least this share of the seen tracks' entries is unobserved: a
 # few tracks found late are labelled on their frames by the whole clip's
-# segments, at a seventh of the windows' cost.
+# segments, at a tenth of the windows' cost or less.
 AUTO_MISSING_SHARE = 0.1
 
 
@@ -45,11 +45,12 @@ def auto_window(X):
     """The ``window`` that ``window="auto"`` stands for on ``X``: ``AUTO_WINDOW`` or None.
 
     Windows of ``AUTO_WINDOW`` frames when tracks are born and lost
-    mid-clip (at least ``AUTO_MISSING_SHARE`` of the entries unobserved, and
-    at least ``BORN_AND_LOST_SHARE`` of those outside each track's first to
-    last observed frame) and the clip is longer than one window; None (the whole clip) for complete rows, rows
-    that are not trajectories (an odd number of columns), and gaps inside
-    tracks. Tracks never seen are left out.
+    mid-clip (at least ``AUTO_MISSING_SHARE`` of the entries unobserved,
+    and at least ``BORN_AND_LOST_SHARE`` of those outside each track's
+    first to last observed frame) and the clip is longer than one window;
+    None (the whole clip) for complete rows, rows that are not
+    trajectories (an odd number of columns), and gaps inside tracks.
+    Tracks never seen are left out.
 
     Examples
     --------

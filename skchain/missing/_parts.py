@@ -159,9 +159,9 @@ def _leading_directions(rows, dim):
     taller than wide, :func:`~skchain.subspace.gram_basis`; otherwise the
     ``dim`` leading eigenvectors of ``rows @ rows.T``, mapped onto the
     features and orthonormalized: half the cost of the SVD of a part's few
-    hundred rows, which was a third of a whole fit. QR
-    keeps the columns orthonormal where a direction has no energy (exact
-    data of lower rank), where dividing by its singular value would not.
+    hundred rows, which was a third of a whole fit. QR keeps the columns
+    orthonormal where a direction has no energy (exact data of lower
+    rank), where dividing by its singular value would not.
     """
     if rows.shape[0] > rows.shape[1]:
         return gram_basis(rows, dim)
