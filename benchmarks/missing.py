@@ -120,17 +120,19 @@ def synthetic(seeds, patterns=PATTERNS, fill_neighbors=16):
 
 
 def hopkins(path, fractions=(0.1, 0.3)):
+    from skchain.cluster._windows import auto_window
     from skchain.datasets import load_hopkins155
 
     rng = np.random.default_rng(0)
     sequences = list(load_hopkins155(path))
     print(
         f"Hopkins 155 ({len(sequences)} sequences), entries removed at random: "
-        f"LocalSubspaceClustering misclassification (mean / median)"
+        f"LocalSubspaceClustering misclassification (mean / median), and the sequences "
+        f"where window='auto' would slide windows"
     )
     affine, affine_5 = [], []
     for fraction in (0.0, *fractions):
-        errors = []
+        errors, windowed = [], 0
         for seq in sequences:
             X = seq.X.copy()
             if fraction:
@@ -140,12 +142,13 @@ def hopkins(path, fractions=(0.1, 0.3)):
                 warnings.simplefilter("ignore", UserWarning)
                 labels = LocalSubspaceClustering(seq.n_motions, random_state=0).fit(X).labels_
             errors.append(segmentation_error(seq.labels, labels))
+            windowed += auto_window(X) is not None
             if fraction == 0:
                 affine.append(max(affine_fit_rms(seq.X, seq.labels), default=np.nan))
                 affine_5.append(max(affine_fit_rms(seq.X, seq.labels, n_frames=5), default=np.nan))
         print(
             f"  {100 * fraction:3.0f}% missing: {100 * np.mean(errors):5.2f}% / "
-            f"{100 * np.median(errors):5.2f}%",
+            f"{100 * np.median(errors):5.2f}%; window='auto' windows {windowed} of {len(sequences)}",
             flush=True,
         )
     print(
@@ -223,7 +226,7 @@ def kt3dmoseg(path, out=None, windows=(8,)):
             "lsa": segmentation_error(clip.labels, lsa),
             "unlabeled": np.mean(lsa < 0),
             "lsa_window": segmentation_error(clip.labels, lsa_window),
-            # The window the default (window="auto") takes on this clip.
+            # The window that window="auto" would take on this clip.
             "auto": auto_window(clip.X),
             "unlabeled_window": np.mean(lsa_window < 0),
             "by_window": {w: segmentation_error(clip.labels, labels) for w, labels in by_window.items()},
@@ -285,7 +288,7 @@ def _write_kt3dmoseg_table(out, results, summary):
             f"{100 * r['unlabeled']:.1f}%",
             f"{100 * r['lsa_window']:.1f}%",
             f"{100 * r['unlabeled_window']:.1f}%",
-            "-" if r.get("auto") is None else str(r["auto"]),
+            "-" if r["auto"] is None else str(r["auto"]),
             f"{100 * r['amc']:.1f}%",
             f"{r['affine']:.2f}",
             f"{r['affine_5']:.2f}",
@@ -305,7 +308,7 @@ def _write_kt3dmoseg_table(out, results, summary):
                 f"{100 * np.mean([r['unlabeled'] for r in rows]):.1f}%",
                 f"{100 * np.mean([r['lsa_window'] for r in rows]):.1f}%",
                 f"{100 * np.mean([r['unlabeled_window'] for r in rows]):.1f}%",
-                f"{sum(r.get('auto') is not None for r in rows)} of {len(rows)}",
+                f"{sum(r['auto'] is not None for r in rows)} of {len(rows)}",
                 f"{100 * np.mean([r['amc'] for r in rows]):.1f}%",
                 f"{np.nanmedian([r['affine'] for r in rows]):.2f}",
                 f"{np.nanmedian([r['affine_5'] for r in rows]):.2f}",

@@ -646,3 +646,7 @@ def test_the_alternations_start_from_the_leading_directions(shape):
     basis = _leading_directions(rows, 5)
     np.testing.assert_allclose(basis.T @ basis, np.eye(5), atol=1e-10)
     assert np.max(np.abs(rows - (rows @ basis) @ basis.T)) < 1e-8 * np.abs(rows).max()
+    # As many directions as rows (the eigenvector slice's edge).
+    n = min(shape)
+    basis = _leading_directions(noisy[:n], n)
+    np.testing.assert_allclose(basis.T @ basis, np.eye(n), atol=1e-10)

@@ -198,3 +198,14 @@ def test_auto_window_is_the_whole_clip_or_windows_as_the_tracks_say():
     assert model.window_ is None and not hasattr(model, "n_windows_")
     assert LocalSubspaceClustering(2, random_state=0).fit(X).window_ is None
     assert LocalSubspaceClustering(2, window=5, random_state=0).fit(complete).window_ == 5
+
+
+def test_a_failed_auto_fit_keeps_the_last_window():
+    X, _ = _approaching_objects(0, n_points=150, life=10)
+    model = LocalSubspaceClustering(2, window="auto", random_state=0).fit(X)
+    labels = model.labels_.copy()
+    with pytest.raises(ValueError, match="n_clusters"):
+        # More segments than tracks: the windowed fit fails.
+        model.set_params(n_clusters=len(X) + 1).fit(X)
+    assert model.window_ == AUTO_WINDOW
+    np.testing.assert_array_equal(model.labels_, labels)

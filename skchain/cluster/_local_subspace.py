@@ -167,9 +167,9 @@ class LocalSubspaceClustering(
         random, occlusions that end, where few tracks are seen through a
         whole window), clips of 8 frames or fewer, rows that are not
         trajectories. ``window_`` says which. Windows cost one affinity
-        each: 10-15 times the whole clip's time on KT3DMoSeg's 10-20
-        frames, about 50 times on 60 frames (45 windows), which is why
-        ``"auto"`` is not the default.
+        each: 6-19 times the whole clip's time on KT3DMoSeg's clips of
+        12-20 frames (8 timed), about 50 times on 60 frames (45 windows),
+        which is why ``"auto"`` is not the default.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means. Pass an int for reproducible results.
     n_jobs : int, default=None
@@ -187,13 +187,14 @@ class LocalSubspaceClustering(
         Number of segments (``n_clusters`` unless it is ``"auto"``).
     affinity_matrix_ : ndarray or scipy.sparse.csr_matrix of shape (n_samples, n_samples)
         The Local Subspace Affinity between training rows (sparse on the
-        sparse path; with ``window``, sparse, summed over the windows).
+        sparse path; with windows (``window_`` not None), sparse, summed
+        over the windows).
     rank_ : int
-        Dimension of the projection actually used (with ``window``, the
+        Dimension of the projection actually used (with windows, the
         largest over the windows).
     local_dim_ : int
-        Dimension of the local subspaces actually used (with ``window``,
-        the smallest over the windows).
+        Dimension of the local subspaces actually used (with windows, the
+        smallest over the windows).
     window_ : int or None
         The shortest windows used, in frames; None for the whole clip
         (``window`` itself unless it is ``"auto"``).
@@ -342,9 +343,18 @@ class LocalSubspaceClustering(
             The fitted estimator.
         """
         X = validate_rows(self, X, min_samples=2)
-        self.window_ = auto_window(X) if self.window == "auto" else self.window
-        if self.window_ is not None:
-            return self._fit_windows(X, self.window_)
+        window = auto_window(X) if self.window == "auto" else self.window
+        if window is not None:
+            self._fit_windows(X, window)
+        else:
+            self._fit_whole_clip(X)
+        # Set once the fit has succeeded: a failed one must not pair a new
+        # window_ with the last fit's labels.
+        self.window_ = window
+        return self
+
+    def _fit_whole_clip(self, X):
+        """Segment over the whole clip; with gaps, the tracks seen long enough, filled."""
         if hasattr(self, "n_windows_"):  # from an earlier fit with windows
             del self.n_windows_
         if not np.isnan(X).any():
@@ -462,9 +472,11 @@ class LocalSubspaceClustering(
                 )
 
         with serial_if_small(X.shape[0]):
-            affinity, n_windows = self._counted_affinity(summed, lambda built: self._windowed_count(*built))
+            affinity, n_windows = self._counted_affinity(
+                summed, lambda built: self._windowed_count(*built, window=window)
+            )
             seen = n_windows > 0
-            self._check_windowed_rows(seen)
+            self._check_windowed_rows(seen, window)
             labels = np.full(X.shape[0], -1)
             labels[seen] = self._spectral_labels(affinity[seen][:, seen])
         self.affinity_matrix_ = affinity
@@ -551,19 +563,20 @@ class LocalSubspaceClustering(
             )
         return labels
 
-    def _windowed_count(self, affinity, n_windows):
+    def _windowed_count(self, affinity, n_windows, *, window):
         seen = n_windows > 0
-        self._check_windowed_rows(seen)
+        self._check_windowed_rows(seen, window)
         return eigengap_n_clusters(affinity[seen][:, seen], self.max_clusters)
 
-    def _check_windowed_rows(self, seen):
+    def _check_windowed_rows(self, seen, window):
         needed = 2 if self.n_clusters == "auto" else max(2, self.n_clusters)
         if np.count_nonzero(seen) < needed:
             raise ValueError(
                 f"Only {np.count_nonzero(seen)} trajectories are seen in every frame of a "
-                f"window of {self.window_} frames or more (with at least "
+                f"window of {window} frames or more (with at least "
                 f"{self.n_neighbors + 2} trajectories in it) or kept for the whole clip; "
-                f"{needed} are needed. Pass a shorter window, or fewer n_neighbors."
+                f"{needed} are needed. Pass a shorter window, fewer n_neighbors, or "
+                f"window=None for the whole clip."
             )
 
     def _stage(self, what):

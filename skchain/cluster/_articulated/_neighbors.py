@@ -49,7 +49,8 @@ def mean_image_distances(X):
             total += np.sqrt(dx, out=dx)
         distances[start:stop, start:] = total
         distances[start:, start:stop] = total.T
-    return distances / n_frames
+    distances /= n_frames
+    return distances
 
 
 def image_order(image_distances):
