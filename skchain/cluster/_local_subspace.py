@@ -167,8 +167,8 @@ class LocalSubspaceClustering(
         random, occlusions that end, where few tracks are seen through a
         whole window), clips of 8 frames or fewer, rows that are not
         trajectories. ``window_`` says which. Windows cost one affinity
-        each: 6-19 times the whole clip's time on KT3DMoSeg's clips of
-        12-20 frames (8 timed), about 50 times on 60 frames (45 windows),
+        each: 4-10 times the whole clip's time on KT3DMoSeg's clips of
+        12-20 frames (8 timed), 14-17 times on 60 frames (45 windows),
         which is why ``"auto"`` is not the default.
     random_state : int, RandomState instance or None, default=None
         Seeds k-means. Pass an int for reproducible results.
@@ -495,9 +495,10 @@ class LocalSubspaceClustering(
         # judged against the whole-clip subspaces, which perspective bends).
         if not seen.all():
             short = shorter_windows(n_frames, window)
-            with self._stage(
-                f"{np.count_nonzero(~seen)} tracks in no window, over {len(short)} shorter windows"
-            ):
+            stage = f"{np.count_nonzero(~seen)} tracks in no window, over {len(short)} shorter windows"
+            # Dozens of small windows, as above: threads cost more than they
+            # save (KT3DMoSeg's Seq005_Clip01: 80 windows in 3.1 s instead of 6.4 s).
+            with self._stage(stage), serial_if_small(X.shape[0]):
                 shared, _ = windowed_affinity(
                     X, short, lambda rows: window_affinity(rows, self.rank, self.n_clusters_), min_rows
                 )
