@@ -9,6 +9,13 @@ from skchain.datasets import make_rigid_motions
 from skchain.metrics import segmentation_error
 
 
+def _lose(X, unseen):
+    """``X`` with the frames where ``unseen`` (n_tracks x n_frames) is true set to NaN."""
+    X = X.copy()
+    X[np.repeat(unseen, 2, axis=1)] = np.nan
+    return X
+
+
 def _approaching_objects(seed, n_points, life, n_frames=30):
     """Two rigid clouds driving towards a pinhole camera, each track seen for ``life`` frames.
 
@@ -35,9 +42,7 @@ def _approaching_objects(seed, n_points, life, n_frames=30):
     X = np.vstack(X) + 0.5 * rng.normal(size=(2 * n_points, 2 * n_frames))
     born = rng.integers(0, n_frames - life + 1, len(X))
     frame = np.arange(n_frames)
-    unseen = (frame < born[:, None]) | (frame >= born[:, None] + life)
-    X[np.repeat(unseen, 2, axis=1)] = np.nan
-    return X, np.array(labels)
+    return _lose(X, (frame < born[:, None]) | (frame >= born[:, None] + life)), np.array(labels)
 
 
 def test_windows_double_up_to_the_whole_clip_and_cover_every_frame():
@@ -121,7 +126,7 @@ def test_tracks_seen_a_third_of_an_affine_clip_are_segmented_by_windows():
     for seed in range(3):
         X, labels = make_rigid_motions(n_motions=3, n_points=100, random_state=seed)
         born = np.random.default_rng(seed).integers(0, 21, len(X))
-        X[np.repeat((frames < born[:, None]) | (frames >= born[:, None] + 10), 2, axis=1)] = np.nan
+        X = _lose(X, (frames < born[:, None]) | (frames >= born[:, None] + 10))
         model = LocalSubspaceClustering(3, window=6, random_state=0).fit(X)
         assert segmentation_error(labels, model.labels_) <= 0.01
 
@@ -159,12 +164,6 @@ def test_a_fit_without_windows_leaves_no_window_count_behind():
     assert not hasattr(model, "n_windows_")
 
 
-def _lose(X, unseen):
-    X = X.copy()
-    X[np.repeat(unseen, 2, axis=1)] = np.nan
-    return X
-
-
 def test_auto_slides_windows_only_where_tracks_are_born_and_lost():
     X, _ = make_rigid_motions(n_motions=2, n_points=50, n_frames=30, random_state=0)
     frame = np.arange(30)
@@ -185,6 +184,11 @@ def test_auto_slides_windows_only_where_tracks_are_born_and_lost():
     never = X.copy()
     never[0] = np.nan
     assert auto_window(never) is None
+    # A frame with an x but not a y is no gap: the error says so.
+    half = tracker.copy()
+    half[0, 1] = 0.0 if np.isnan(half[0, 1]) else np.nan
+    with pytest.raises(ValueError, match="an x but not a y"):
+        LocalSubspaceClustering(2, window="auto").fit(half)
 
 
 def test_auto_window_is_the_whole_clip_or_windows_as_the_tracks_say():

@@ -39,7 +39,11 @@ def axis_statistic(rows_a, rows_b, basis_a, basis_b, weights=None):
     ``d_a + d_b - 1`` fit, by alternating least squares), and the noise's
     share of it by the same measurement on the axis model's fit plus
     Gaussian noise of variance ``sigma**2`` on the same entries (mean of
-    ``_NULL_DRAWS`` draws from a fixed seed).
+    ``_NULL_DRAWS`` draws from a fixed seed). The draws go row by row of
+    ``[rows_a; rows_b]``, so swapping the two parts moves the statistic by
+    the draws' spread (a few percent); callers that need it independent of
+    the parts' numbering pass them in a fixed order, as the chain does
+    (the order of their first tracks).
 
     No spectral test sees a direction below the BBP threshold
     ``sigma * (n * D) ** 0.25``; how often links are typed right is in

@@ -13,6 +13,8 @@ motions that differ only slowly.
 import numpy as np
 import scipy.sparse as sp
 
+from ..missing import observed_frames
+
 # Each length slides by this share of itself: windows overlap, so a track
 # meets its neighbours in several, and there are about 4 F / L of them.
 WINDOW_STRIDE_SHARE = 0.25
@@ -52,6 +54,12 @@ def auto_window(X):
     trajectories (an odd number of columns), and gaps inside tracks.
     Tracks never seen are left out.
 
+    Raises
+    ------
+    ValueError
+        From :func:`~skchain.missing.observed_frames`: a frame with an x
+        but not a y (or the reverse), or an infinity.
+
     Examples
     --------
     >>> import numpy as np
@@ -69,7 +77,7 @@ def auto_window(X):
     """
     if X.shape[1] % 2 or X.shape[1] // 2 <= AUTO_WINDOW:
         return None
-    seen = ~np.isnan(X).reshape(X.shape[0], -1, 2).any(axis=2)
+    seen = observed_frames(X)
     # A track never seen says nothing about how the tracker loses points.
     seen = seen[seen.any(axis=1)]
     n_missing = seen.size - np.count_nonzero(seen)
