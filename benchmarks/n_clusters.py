@@ -10,9 +10,17 @@ Prints:
   0.5 and 2 pixels of noise): scenes with the right number;
 - the synthetic arm (5 parts) and human (10 parts) with
   ``ArticulatedMotionClustering(n_clusters="auto")``: scenes with the right
-  number, misclassification, and time against a fit given the number.
+  number, misclassification, and time against a fit given the number;
+- with ``--grid-search FAMILY,...``: on scenes of those families
+  (``benchmarks/_families.py``, seeds from ``--first-seed``),
+  ``GridSearchCV(KinematicChainEstimator(random_state=0), {"n_clusters":
+  [true - 2, ..., true + 2]}, cv=KFold(5, shuffle=True, random_state=0))``
+  with the unlabeled ``score``: per family, the scenes where it picks the
+  true number, those within one, and the choices (true number subtracted).
+  The held-out family is run last.
 
     python benchmarks/n_clusters.py --data ../shared/data/hopkins155 --seeds 5
+    python benchmarks/n_clusters.py --grid-search human,serial,random --seeds 4
 """
 
 import argparse
@@ -21,8 +29,10 @@ import time
 import warnings
 
 import numpy as np
+from _families import FAMILIES, FIRST_SEED
+from sklearn.model_selection import GridSearchCV, KFold
 
-from skchain import LocalSubspaceClustering
+from skchain import KinematicChainEstimator, LocalSubspaceClustering
 from skchain.cluster import ArticulatedMotionClustering
 from skchain.datasets import load_hopkins155, make_articulated, make_rigid_motions
 from skchain.metrics import segmentation_error
@@ -82,12 +92,41 @@ def articulated(seeds):
             )
 
 
+def grid_search(families, seeds):
+    """How often the unlabeled score's cross-validated grid search picks the true number of parts."""
+    folds = KFold(5, shuffle=True, random_state=0)
+    for name in sorted(families, key=lambda family: FAMILIES[family].held_out):
+        family = FAMILIES[name]
+        offsets, start = [], time.perf_counter()
+        for seed in seeds:
+            scene = family.scene(seed)
+            true_k = int(np.unique(scene.labels[scene.labels >= 0]).size)
+            grid = [k for k in range(true_k - 2, true_k + 3) if k >= 2]
+            search = GridSearchCV(
+                KinematicChainEstimator(random_state=0), {"n_clusters": grid}, cv=folds, error_score=np.nan
+            ).fit(scene.X)
+            offsets.append(search.best_params_["n_clusters"] - true_k)
+        offsets = np.array(offsets)
+        print(
+            f"{name}{' (held out)' if family.held_out else ''}: true number in "
+            f"{int(np.sum(offsets == 0))}/{len(offsets)}, within one in "
+            f"{int(np.sum(np.abs(offsets) <= 1))}/{len(offsets)}; picked - true: "
+            f"{offsets.tolist()} ({(time.perf_counter() - start) / len(offsets):.0f} s a scene)",
+            flush=True,
+        )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default=os.environ.get("SKCHAIN_HOPKINS155"))
     parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--grid-search", help="comma-separated families of benchmarks/_families.py")
+    parser.add_argument("--first-seed", type=int, default=FIRST_SEED)
     args = parser.parse_args()
     warnings.simplefilter("ignore", UserWarning)
+    if args.grid_search:
+        grid_search(args.grid_search.split(","), range(args.first_seed, args.first_seed + args.seeds))
+        return
     seeds = range(args.seeds)
     if args.data and os.path.isdir(args.data):
         hopkins(args.data)

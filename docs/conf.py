@@ -36,11 +36,10 @@ extensions = [
 templates_path = ["_templates"]
 exclude_patterns = ["_build", "auto_examples/*.ipynb", "benchmarks/generated/*"]
 nitpicky = True
-# Two references in docstrings outside the docs' reach, rendered as plain
-# names: a private helper named by the score methods' docstring, and
-# ArticulatedMotionClustering's short name for skchain.LocalSubspaceClustering.
+# A reference in docstrings outside the docs' reach, rendered as a plain
+# name: ArticulatedMotionClustering's short name for
+# skchain.LocalSubspaceClustering.
 nitpick_ignore = [
-    ("py:func", "skchain.utils._scoring.subspace_model_score"),
     ("py:class", "LocalSubspaceClustering"),
 ]
 

@@ -1,17 +1,13 @@
 """Base classes: what skchain's estimators share beyond scikit-learn's ``BaseEstimator``."""
 
+import numpy as np
 from sklearn.base import TransformerMixin
 from sklearn.exceptions import NotFittedError
 from sklearn.utils.validation import check_is_fitted
 
 from .metrics import segmentation_accuracy
-from .utils import (
-    feature_names_with_segment,
-    nearest_subspace_fit,
-    rms_norm,
-    subspace_model_score,
-    with_segment_column,
-)
+from .scoring import density_penalty, fit_part_densities, mixture_log_likelihood
+from .utils import feature_names_with_segment, with_segment_column
 
 
 class FittedAttributesMixin:
@@ -61,13 +57,22 @@ def _has_fitted_attributes(estimator):
 
 
 class SubspaceScoreMixin:
-    """``score`` from ``_score_geometry(X)``: (rows, their distances to every subspace).
+    """``score`` from the fitted parts' densities (``skchain.scoring``).
 
-    The subspaces are the estimator's ``subspaces_`` (orthonormal bases);
-    ``_affine_subspaces`` says whether they are affine.
+    The estimator calls :meth:`_fit_densities` at the end of ``fit`` with
+    the rows it was fitted on, in the coordinates of its ``subspaces_``
+    (orthonormal bases), and gives ``_score_rows(X)``: the rows of new
+    ``X`` in those coordinates. ``_subspace_offsets`` gives a point of each
+    subspace when they are affine.
     """
 
-    _affine_subspaces = False
+    def _subspace_offsets(self):
+        return None
+
+    def _fit_densities(self, rows):
+        self._part_densities = fit_part_densities(
+            rows, self.labels_, self.subspaces_, self._subspace_offsets()
+        )
 
     def score(self, X, y=None):
         """How well the fitted model explains the rows of ``X``.
@@ -75,11 +80,14 @@ class SubspaceScoreMixin:
         - With ``y`` (true segment labels, -1 for outliers): the
           segmentation accuracy of :meth:`predict`,
           :func:`skchain.metrics.segmentation_accuracy`.
-        - Without: the mean log-likelihood of the rows' residuals to their
-          nearest fitted subspace minus the Bayesian information criterion
-          penalty for the subspaces' parameters
-          (:func:`~skchain.utils._scoring.subspace_model_score`): it rises
-          as held-out rows fit better and falls with every part added.
+        - Without: the mean log-likelihood of the rows under the fitted
+          parts. Each part is a Gaussian in its subspace with isotropic
+          noise off it, weighted by its share of the rows, beside a broad
+          background for outliers; each residual is divided by one plus
+          the row's leverage on its part's fit, so that a part is judged
+          as if its subspace were known, not by how well it was estimated
+          (``skchain.scoring`` says why). Cross-validated, it
+          prefers the number of parts that describes held-out rows best.
 
         Greater is better in both cases, as
         :class:`~sklearn.model_selection.GridSearchCV` expects.
@@ -87,7 +95,8 @@ class SubspaceScoreMixin:
         Parameters
         ----------
         X : array-like of shape (n_samples, n_features)
-            Rows of the scene the model was fitted on.
+            Rows of the scene the model was fitted on (``NaN`` where
+            unobserved).
         y : array-like of shape (n_samples,), default=None
             True segment labels.
 
@@ -97,18 +106,10 @@ class SubspaceScoreMixin:
         """
         if y is not None:
             return segmentation_accuracy(y, self.predict(X))
-        rows, distances = self._score_geometry(X)
-        dims = [basis.shape[1] for basis in self.subspaces_]
-        return subspace_model_score(
-            *nearest_subspace_fit(
-                distances,
-                dims,
-                rows.shape[1],
-                self.labels_.size,
-                rms_norm(rows),
-                affine=self._affine_subspaces,
-            )
-        )
+        check_is_fitted(self)
+        densities = self._part_densities
+        log_likelihood = mixture_log_likelihood(self._score_rows(X), densities)
+        return float(np.mean(log_likelihood) - density_penalty(densities))
 
 
 class SegmentColumnMixin(TransformerMixin):

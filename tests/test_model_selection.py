@@ -31,13 +31,13 @@ def test_unsupervised_score_finds_the_number_of_rigid_motions(n_motions):
     assert search.best_params_["n_clusters"] == n_motions
 
 
-def test_unsupervised_score_finds_the_number_of_rigid_parts_of_an_arm():
-    # With subspace_dim=4 a merged pair of linked parts fits badly; with "auto"
-    # it would be one 7-dimensional part, as cheap to describe (see the
-    # user guide).
+@pytest.mark.parametrize("subspace_dim", ["auto", 4])
+def test_unsupervised_score_finds_the_number_of_rigid_parts_of_an_arm(subspace_dim):
+    # With "auto", a merged pair of linked parts is one part of a larger
+    # dimension; the score's leverage correction makes it pay for that.
     scene = make_articulated("arm", noise=1.0, random_state=0)
     search = GridSearchCV(
-        KinematicChainEstimator(subspace_dim=4, random_state=0),
+        KinematicChainEstimator(subspace_dim=subspace_dim, random_state=0),
         {"n_clusters": [3, 4, 5, 6, 7]},
         cv=CV,
     ).fit(scene.X)

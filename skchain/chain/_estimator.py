@@ -281,6 +281,7 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
         )
         self._keep(result)
         self.fill_neighbors_ = None if complete else fill
+        self._fit_densities(X - np.tile(self.image_origin_, X.shape[1] // 2))
         return self
 
     def _fit_fill(self, X, gaps, column):
@@ -389,6 +390,5 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
         """
         return gappy_distances(centered, self.subspaces_)
 
-    def _score_geometry(self, X):
-        centered, _ = self._trajectories(X)
-        return np.nan_to_num(centered), self._distances(centered)
+    def _score_rows(self, X):
+        return self._trajectories(X)[0]

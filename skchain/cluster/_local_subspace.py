@@ -351,6 +351,7 @@ class LocalSubspaceClustering(
         # Set once the fit has succeeded: a failed one must not pair a new
         # window_ with the last fit's labels.
         self.window_ = window
+        self._fit_densities(X)
         return self
 
     def _fit_whole_clip(self, X):
@@ -633,8 +634,8 @@ class LocalSubspaceClustering(
         """
         return self.subspace_distances(X).argmin(axis=1)
 
-    _affine_subspaces = True
+    def _subspace_offsets(self):
+        return self.segment_means_
 
-    def _score_geometry(self, X):
-        rows = self._validated(X)
-        return np.nan_to_num(rows), self._distances(rows)
+    def _score_rows(self, X):
+        return self._validated(X)

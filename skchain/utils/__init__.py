@@ -13,14 +13,12 @@ from ._numerics import (
     NOISE_VARIANCE_FLOOR,
     OBSERVED_ROUNDING,
     RESIDUAL_ROUNDING,
-    SCORE_RESIDUAL_FLOOR,
     SINGULAR_VALUE_RTOL,
     blocks,
     rms_norm,
 )
 from ._plain import plain
 from ._progress import current_stage, progress_line, stage
-from ._scoring import nearest_subspace_fit, subspace_model_score
 from ._segment_column import (
     OUTLIER,
     SEGMENT_COLUMN,

@@ -22,11 +22,6 @@ RESIDUAL_ROUNDING = 1e-9
 # noise an estimate from observed entries takes.
 OBSERVED_ROUNDING = 1e-5
 
-# A residual counts as at least this fraction of the rows' size in the
-# log-likelihood of a model score, so that a noise-free fit does not score
-# infinitely well.
-SCORE_RESIDUAL_FLOOR = 1e-10
-
 # A noise variance below this fraction of the data's variance (per
 # coordinate) is rounding error: the floor on the hull gap's noise unit and
 # on a local completion's noise.

@@ -244,17 +244,20 @@ class ArticulatedMotionClustering(
         gaps = read_gaps(X, dim=min(self.subspace_dim, X.shape[1]), share=ARTICULATED_SHARE)
         if gaps.complete:
             warn_degenerate_trajectories(X)
-            return self._fit_rows(X)
-        # The tracks seen in enough frames to tell one part from another are
-        # segmented with their gaps filled from their image neighbors; the
-        # others get -1 (skchain.missing.label_short_tracks says so).
-        rows = gaps.filled[gaps.kept]
-        warn_degenerate_trajectories(rows)
-        self._fit_rows(rows, observed=gaps.weights[gaps.kept])
-        scores = self.outlier_scores_
-        self.labels_ = label_short_tracks(gaps, self.labels_, self.subspaces_)
-        self.outlier_scores_ = np.full(len(X), np.nan)
-        self.outlier_scores_[gaps.kept] = scores
+            self._fit_rows(X)
+        else:
+            # The tracks seen in enough frames to tell one part from another
+            # are segmented with their gaps filled from their image
+            # neighbors; the others get -1 (skchain.missing.label_short_tracks
+            # says so).
+            rows = gaps.filled[gaps.kept]
+            warn_degenerate_trajectories(rows)
+            self._fit_rows(rows, observed=gaps.weights[gaps.kept])
+            scores = self.outlier_scores_
+            self.labels_ = label_short_tracks(gaps, self.labels_, self.subspaces_)
+            self.outlier_scores_ = np.full(len(X), np.nan)
+            self.outlier_scores_[gaps.kept] = scores
+        self._fit_densities(X)
         return self
 
     @_fit_context(prefer_skip_nested_validation=True)
@@ -267,7 +270,9 @@ class ArticulatedMotionClustering(
         """
         X = validate_trajectories(self, X)
         warn_degenerate_trajectories(X)
-        return self._fit_rows(X, observed=observed)
+        self._fit_rows(X, observed=observed)
+        self._fit_densities(np.where(observed > 0, X, np.nan))
+        return self
 
     def _fit_rows(self, X, observed=None):
         """Segment complete trajectories (the whole of ``fit`` without gaps).
@@ -448,9 +453,8 @@ class ArticulatedMotionClustering(
         """
         return self.subspace_distances(X).argmin(axis=1)
 
-    def _score_geometry(self, X):
-        rows = self._validated(X)
-        return np.nan_to_num(rows), self._distances(rows)
+    def _score_rows(self, X):
+        return self._validated(X)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
