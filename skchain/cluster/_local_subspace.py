@@ -348,10 +348,10 @@ class LocalSubspaceClustering(
             self._fit_windows(X, window)
         else:
             self._fit_whole_clip(X)
+        self._fit_densities(X)
         # Set once the fit has succeeded: a failed one must not pair a new
         # window_ with the last fit's labels.
         self.window_ = window
-        self._fit_densities(X)
         return self
 
     def _fit_whole_clip(self, X):

@@ -12,7 +12,9 @@ a subspace fitted on ``n`` rows carries the subspace's own estimation
 error: on average ``1 + d / n`` times the noise for a held-out row, and a
 part split in two doubles that error. Two linked parts whose subspaces
 share all but one direction then predict held-out rows better merged than
-apart, and on the person ``GridSearchCV`` picked 8 of its 10 parts. Each
+apart: on 6 scenes of the 10-part person, ``GridSearchCV`` over 8 to 12
+parts picked 8 or 9 in 5 (``benchmarks/n_clusters.py --grid-search``
+measures the corrected score). Each
 held-out residual is therefore divided by ``1 + h``, with ``h`` the row's
 leverage on the part's fitted coefficients (the classical variance of a
 prediction from a least-squares fit; ``d / n`` on average). What remains
@@ -219,7 +221,8 @@ def density_penalty(densities):
 
     Each part's coefficient mean, covariance and weight are free
     parameters, ``d + d (d + 1) / 2 + 1`` for a part of dimension ``d``,
-    as :meth:`sklearn.mixture.GaussianMixture.bic` counts a component's;
+    as :class:`sklearn.mixture.GaussianMixture` counts a component's for its
+    ``bic``;
     the noise variance is one more. The bases are not counted: the
     leverage correction of :func:`mixture_log_likelihood` already judges
     each part as if its subspace were known.
