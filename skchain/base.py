@@ -63,15 +63,20 @@ class SubspaceScoreMixin:
     the rows it was fitted on, in the coordinates of its ``subspaces_``
     (orthonormal bases), and gives ``_score_rows(X)``: the rows of new
     ``X`` in those coordinates. ``_subspace_offsets`` gives a point of each
-    subspace when they are affine.
+    subspace when they are affine, ``_subspace_labels`` the rows' parts as
+    positions in ``subspaces_`` when ``labels_`` are not.
     """
 
     def _subspace_offsets(self):
         return None
 
+    def _subspace_labels(self):
+        """``labels_`` as positions in ``subspaces_`` (-1 kept)."""
+        return self.labels_
+
     def _fit_densities(self, rows):
         self._part_densities = fit_part_densities(
-            rows, self.labels_, self.subspaces_, self._subspace_offsets()
+            rows, self._subspace_labels(), self.subspaces_, self._subspace_offsets()
         )
 
     def score(self, X, y=None):

@@ -23,12 +23,16 @@ def test_a_gappy_row_gets_the_coefficients_of_its_complete_self():
     rows = rng.normal(size=(5, 4)) @ basis.T
     gappy = rows.copy()
     gappy[:, 10:30] = np.nan
-    full, full_energy, full_seen = part_coefficients(rows, basis)
-    seen, energy, n_observed = part_coefficients(gappy, basis)
+    full, full_energy, full_seen, full_log_det = part_coefficients(rows, basis)
+    seen, energy, n_observed, log_det = part_coefficients(gappy, basis)
     np.testing.assert_allclose(seen, full, atol=1e-8)
     np.testing.assert_allclose(energy, 0.0, atol=1e-12)
     assert full_seen.tolist() == [40] * 5 and n_observed.tolist() == [20] * 5
     np.testing.assert_allclose(full_energy, 0.0, atol=1e-12)
+    # A complete row maps its coefficients isometrically; half the frames
+    # shrink the basis's Gram matrix, whose log-determinant is then negative.
+    np.testing.assert_allclose(full_log_det, 0.0)
+    assert np.all(log_det < 0)
 
 
 def test_the_leverage_correction_brings_held_out_residuals_to_the_noise():
@@ -46,7 +50,7 @@ def test_the_leverage_correction_brings_held_out_residuals_to_the_noise():
     fitted = np.linalg.svd(train, full_matrices=False)[2][:dim].T
     densities = fit_part_densities(train, np.zeros(n_rows, dtype=int), [fitted])
     assert densities.noise_variance == pytest.approx(noise**2, rel=0.1)
-    coefficients, energy, _ = part_coefficients(draw(4000), fitted)
+    coefficients, energy, _, _ = part_coefficients(draw(4000), fitted)
     leverage = np.einsum("ij,jk,ik->i", coefficients, densities.inverse_grams[0], coefficients)
     per_coordinate = energy / (n_features - dim)
     assert per_coordinate.mean() / noise**2 > 1.15
@@ -117,4 +121,24 @@ def test_the_score_is_finite_on_exact_and_gappy_tracks(make, gaps):
     scene = make_articulated("arm", noise=0.0, random_state=0, **({"missing_fraction": 0.2} if gaps else {}))
     model = make().fit(scene.X)
     assert np.isfinite(model.score(scene.X))
-    assert model.score(scene.X) < model.score(scene.X) + density_penalty(model._part_densities)
+
+
+def test_segment_numbers_do_not_change_the_score():
+    # The chain estimator's labels are segment labels (segments_), which
+    # need not run 0..n-1; the score must pair each with its own subspace.
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    scores = []
+    for labels in (scene.labels, 10 * scene.labels + 10):
+        model = KinematicChainEstimator(segmenter="precomputed", random_state=0)
+        model.fit(np.column_stack([scene.X, labels]))
+        scores.append(model.score(np.column_stack([scene.X, labels])))
+    assert scores[0] == pytest.approx(scores[1])
+
+
+def test_the_penalty_grows_with_the_parts():
+    scene = make_articulated("arm", noise=0.5, random_state=0)
+    penalties = [
+        density_penalty(KinematicChainEstimator(k, random_state=0).fit(scene.X)._part_densities)
+        for k in (3, 5)
+    ]
+    assert 0 < penalties[0] < penalties[1]

@@ -392,3 +392,11 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
 
     def _score_rows(self, X):
         return self._trajectories(X)[0]
+
+    def _subspace_labels(self):
+        # labels_ are segment labels (segments_, ascending), which need not
+        # run 0..n-1: small parts dropped, or precomputed segments.
+        positions = np.full(self.labels_.shape, OUTLIER)
+        kept = self.labels_ != OUTLIER
+        positions[kept] = np.searchsorted(self.segments_, self.labels_[kept])
+        return positions

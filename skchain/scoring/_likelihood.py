@@ -69,6 +69,12 @@ def part_coefficients(rows, basis, offset=None):
         Squared residual over the observed entries.
     n_observed : ndarray of shape (n_rows,)
         Observed entries of each row.
+    log_det_gram : ndarray of shape (n_rows,)
+        ``log det`` of the Gram matrix of the basis's observed rows: 0 for a
+        complete row; the volume by which the coefficients' density
+        differs from that of the observed entries along the subspace. Set
+        to 0 where a row has fewer observed entries than ``dim`` (its
+        coefficients are not determined; the estimators label it -1).
 
     Examples
     --------
@@ -76,7 +82,7 @@ def part_coefficients(rows, basis, offset=None):
     >>> from skchain.scoring import part_coefficients
     >>> basis = np.eye(4)[:, :1]  # the x of the first frame
     >>> rows = np.array([[5.0, 1.0, 1.0, 1.0], [5.0, 1.0, np.nan, np.nan]])
-    >>> coefficients, energy, n_observed = part_coefficients(rows, basis)
+    >>> coefficients, energy, n_observed, log_det = part_coefficients(rows, basis)
     >>> np.round(coefficients, 6).ravel().tolist(), np.round(energy, 6).tolist(), n_observed.tolist()
     ([5.0, 5.0], [3.0, 1.0], [4, 2])
     """
@@ -86,20 +92,25 @@ def part_coefficients(rows, basis, offset=None):
     dim = basis.shape[1]
     coefficients = np.zeros((len(rows), dim))
     energy = np.empty(len(rows))
+    log_det_gram = np.zeros(len(rows))
     complete = n_observed == rows.shape[1]
     if complete.any():
         coefficients[complete] = values[complete] @ basis
-        energy[complete] = np.maximum(
-            np.sum(values[complete] ** 2, axis=1) - np.sum(coefficients[complete] ** 2, axis=1), 0.0
-        )
+        # The residual itself, not |v|^2 - |a|^2, which cancels on
+        # uncentered coordinates far from the origin.
+        energy[complete] = np.sum((values[complete] - coefficients[complete] @ basis.T) ** 2, axis=1)
     gappy = ~complete
     if gappy.any():
         weights = observed[gappy].astype(float)
         known = np.where(observed[gappy], values[gappy], 0.0)
         if dim:
-            coefficients[gappy] = ridged_solve(weighted_grams(weights, basis), known @ basis)[0]
+            grams = weighted_grams(weights, basis)
+            coefficients[gappy] = ridged_solve(grams, known @ basis)[0]
+            determined = n_observed[gappy] >= dim
+            sign, log_det = np.linalg.slogdet(np.moveaxis(grams, -1, 0))
+            log_det_gram[gappy] = np.where(determined & (sign > 0), log_det, 0.0)
         energy[gappy] = np.sum((weights * (known - coefficients[gappy] @ basis.T)) ** 2, axis=1)
-    return coefficients, energy, n_observed
+    return coefficients, energy, n_observed, log_det_gram
 
 
 def fit_part_densities(rows, labels, bases, offsets=None):
@@ -130,7 +141,7 @@ def fit_part_densities(rows, labels, bases, offsets=None):
         members = rows[labels == k]
         if len(members) == 0 or (offset is not None and np.isnan(offset).any()):
             continue
-        coefficients, energy, n_observed = part_coefficients(members, basis, offset)
+        coefficients, energy, n_observed, _ = part_coefficients(members, basis, offset)
         dim = basis.shape[1]
         residual += energy.sum()
         # A subspace fitted to n rows leaves them (1 - d/n) of the noise's
@@ -195,14 +206,20 @@ def mixture_log_likelihood(rows, densities):
         densities.covariances,
         densities.inverse_grams,
     ):
-        coefficients, energy, n_observed = part_coefficients(rows, basis, offset)
+        coefficients, energy, n_observed, log_det_gram = part_coefficients(rows, basis, offset)
         dim = basis.shape[1]
         leverage = np.einsum("ij,jk,ik->i", coefficients, inverse_gram, coefficients)
         # The coefficients' spread includes the noise along the subspace.
         cholesky = np.linalg.cholesky(covariance + noise * np.eye(dim))
         whitened = np.linalg.solve(cholesky, (coefficients - mean).T)
+        # On a row with gaps, the observed entries along the subspace are
+        # the coefficients mapped by the basis's observed rows: their
+        # density is the coefficients' divided by that map's volume.
         in_subspace = -0.5 * (
-            np.sum(whitened**2, axis=0) + 2.0 * np.log(np.diag(cholesky)).sum() + dim * np.log(2 * np.pi)
+            np.sum(whitened**2, axis=0)
+            + 2.0 * np.log(np.diag(cholesky)).sum()
+            + dim * np.log(2 * np.pi)
+            + log_det_gram
         )
         off_subspace = -0.5 * (
             energy / (noise * (1.0 + leverage)) + np.maximum(n_observed - dim, 0) * np.log(2 * np.pi * noise)
