@@ -17,10 +17,12 @@ parts picked 8 or 9 in 5 (``benchmarks/n_clusters.py --grid-search``
 measures the corrected score). Each
 held-out residual is therefore divided by ``1 + h``, with ``h`` the row's
 leverage on the part's fitted coefficients (the classical variance of a
-prediction from a least-squares fit; ``d / n`` on average). What remains
-judges the parts as if their subspaces were known: a merged pair pays for
-its extra direction in every row it holds, and a part cut in two gains
-nothing but pays for the cut in the rows' mixture weights.
+prediction from a least-squares fit; about ``d / n``, a little more for a
+held-out row of a small part). What remains judges the parts as if their
+subspaces were known: a merged pair pays for its extra direction in every
+row it holds, and a part cut in two gains nothing but pays for the cut in
+the rows' mixture weights. The division has no matching normalizer, so the
+result compares fits on the same rows; it is not a calibrated density.
 """
 
 from typing import NamedTuple
