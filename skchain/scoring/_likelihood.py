@@ -240,7 +240,7 @@ def density_penalty(densities):
 
     Each part's coefficient mean, covariance and weight are free
     parameters, ``d + d (d + 1) / 2 + 1`` for a part of dimension ``d``,
-    as :class:`sklearn.mixture.GaussianMixture` counts a component's for its
+    as ``sklearn.mixture.GaussianMixture`` counts a component's for its
     ``bic``;
     the noise variance is one more. The bases are not counted: the
     leverage correction of :func:`mixture_log_likelihood` already judges
