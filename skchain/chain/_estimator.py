@@ -281,7 +281,7 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
         )
         self._keep(result)
         self.fill_neighbors_ = None if complete else fill
-        self._fit_densities(X - np.tile(self.image_origin_, X.shape[1] // 2))
+        self._fit_densities(self._centered(X))
         return self
 
     def _fit_fill(self, X, gaps, column):
@@ -353,7 +353,11 @@ class KinematicChainEstimator(FittedAttributesMixin, SubspaceScoreMixin, Cluster
         given = None
         if self.segmenter == "precomputed":
             X, given = split_segment_column(X)
-        return X - np.tile(self.image_origin_, X.shape[1] // 2), given
+        return self._centered(X), given
+
+    def _centered(self, X):
+        """Trajectories relative to ``image_origin_``, the coordinates of ``subspaces_``."""
+        return X - np.tile(self.image_origin_, X.shape[1] // 2)
 
     def predict(self, X):
         """Part of each trajectory: its nearest motion subspace, -1 if too far from all.

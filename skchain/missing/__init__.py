@@ -1,7 +1,6 @@
 """Trajectories with unobserved frames (``NaN``): masks and completion."""
 
-from ._assign import observed_residuals
-from ._batched import ridged_solve, weighted_grams
+from ._assign import observed_coefficients, observed_residuals
 from ._distances import gappy_distances
 from ._gappy import GappyTrajectories, read_gaps
 from ._local import complete_locally, overlap_distances

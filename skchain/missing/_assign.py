@@ -70,10 +70,32 @@ def observed_fit(rows, weights, bases, means=None):
         if basis.shape[1] == 0:
             energy[:, k] = np.sum(values**2, axis=1)
             continue
-        coefficients = ridged_solve(weighted_grams(weights, basis), (weights * values) @ basis)[0]
+        coefficients, _ = observed_coefficients(values, weights, basis)
         residual = weights * (values - coefficients @ basis.T)
         energy[:, k] = np.sum(residual**2, axis=1)
     return energy, dof
+
+
+def observed_coefficients(values, weights, basis):
+    """Each row's coefficients in ``basis`` by ridged least squares on its observed entries.
+
+    Parameters
+    ----------
+    values : ndarray of shape (n_rows, n_features)
+        0 (or anything finite) where unobserved.
+    weights : ndarray of shape (n_rows, n_features)
+        1 where observed, 0 where not.
+    basis : ndarray of shape (n_features, dim)
+        Orthonormal, ``dim >= 1``.
+
+    Returns
+    -------
+    coefficients : ndarray of shape (n_rows, dim)
+    grams : ndarray of shape (dim, dim, n_rows)
+        The Gram matrix of each row's observed basis rows, batch last.
+    """
+    grams = weighted_grams(weights, basis)
+    return ridged_solve(grams, (weights * values) @ basis)[0], grams
 
 
 def observed_residuals(rows, weights, bases):

@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.special import logsumexp
 
-from ..missing import ridged_solve, weighted_grams
+from ..missing import observed_coefficients
 from ..utils import NOISE_VARIANCE_FLOOR
 
 
@@ -106,8 +106,7 @@ def part_coefficients(rows, basis, offset=None):
         weights = observed[gappy].astype(float)
         known = np.where(observed[gappy], values[gappy], 0.0)
         if dim:
-            grams = weighted_grams(weights, basis)
-            coefficients[gappy] = ridged_solve(grams, known @ basis)[0]
+            coefficients[gappy], grams = observed_coefficients(known, weights, basis)
             determined = n_observed[gappy] >= dim
             sign, log_det = np.linalg.slogdet(np.moveaxis(grams, -1, 0))
             log_det_gram[gappy] = np.where(determined & (sign > 0), log_det, 0.0)
